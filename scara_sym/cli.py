@@ -93,6 +93,9 @@ def cmd_info(args) -> int:
     print(describe(robot))
     if robot.folder is not None:
         print(f"\ngenerated code: {robot.folder}")
+        equations = robot.folder / "equations.md"
+        if equations.is_file():
+            print(f"closed forms (LaTeX): {equations}")
         regen = robot.manifest.get("regenerate")
         if regen:
             print(f"regenerate with: {regen}")
@@ -151,7 +154,9 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Print the D-H table, the dynamic parameters and the reflected rotor inertia of a "
                                    "robot: a robot file (derived on first use, cached), a generated folder, or "
                                    "nothing for the default robot.")
-    p.add_argument("robot", nargs="?", metavar="ROBOT", help="robot file or generated folder (default: the tutorial's SCARA)")
+    p.add_argument("robot", nargs="?", metavar="ROBOT",
+                   help="robot file, generated folder, or the name of a shipped robot (puma560, ur20, scara_tutorial; "
+                        "default: the tutorial's SCARA)")
     p.set_defaults(func=cmd_info)
 
     p = sub.add_parser("demo", help="run the tutorial's examples and write the plots",

@@ -379,12 +379,20 @@ def _derive_cached(path: Path, progress) -> Path:
     return folder
 
 
+def shipped_robots() -> dict[str, Path]:
+    """The robot files shipped with the package, by name: {"puma560": .../robots/puma560.toml, ...}."""
+    folder = Path(__file__).resolve().parent / "robots"
+    return {f.stem: f for f in sorted(folder.glob("*.toml"))}
+
+
 def load(source: str | os.PathLike | None = None, progress=None, backend: str | None = None) -> Robot:
     """Open a robot.
 
     load()                  the tutorial's SCARA from the committed generated/ code (no sympy import)
     load("robot.toml")      a robot file: derived on first use, cached by content hash
     load("generated/dir")   a folder written by `scara-sym derive`
+    load("puma560")         a robot file shipped with the package, by name (`shipped_robots()`); a file
+                            or folder of that name in the working directory comes first
     backend: "auto" (compiled when a C compiler works, else interpreted), "compiled" or
     "interpreted"; None: $SCARA_SYM_BACKEND, else "auto" (scara_sym.compiled).
     """
@@ -392,14 +400,20 @@ def load(source: str | os.PathLike | None = None, progress=None, backend: str | 
         folder = _generated_root() / DEFAULT_ROBOT
     else:
         path = Path(source)
+        shipped = shipped_robots()
         if path.is_dir():
             folder = path
-        elif path.is_file():
+        elif path.is_file() or (str(source) in shipped and str(source) != DEFAULT_ROBOT):
+            if not path.is_file():
+                path = shipped[str(source)]
             if progress is None:
                 def progress(msg):
                     print(f"  [derive] {msg}", file=sys.stderr, flush=True)
             folder = _derive_cached(path, progress)
+        elif str(source) == DEFAULT_ROBOT:
+            folder = _generated_root() / DEFAULT_ROBOT
         else:
-            raise GeneratedCodeError(f"{path}: no such robot file or generated folder")
+            raise GeneratedCodeError(f"{str(source)!r}: no such robot file or generated folder, nor a robot shipped "
+                                     f"with scara-sym (those are: {', '.join(shipped)})")
     spec, mod, manifest = read_generated(folder)
     return Robot(spec, mod, manifest, folder, backend=backend)
