@@ -69,8 +69,9 @@ def test_docs_links_stay_in_the_repository(path):
     assert _check_links(path) == []
 
 
-def test_readme_links_stay_in_the_repository():
-    assert _check_links(ROOT / "README.md") == []
+@pytest.mark.parametrize("path", [ROOT / "README.md", ROOT / "notebooks" / "README.md"], ids=["README.md", "notebooks/README.md"])
+def test_readme_links_stay_in_the_repository(path):
+    assert _check_links(path) == []
 
 
 def test_slug_matches_github():

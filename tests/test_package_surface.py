@@ -1,5 +1,5 @@
-"""What a new user meets first: the package's attributes, robots by name, `info`, and documentation
-that lives in the repository (every relative link resolves inside it)."""
+"""What a new user meets first: the package's attributes, robots by name, `info`, the README's own
+examples (the links and docs/api.md's completeness: tests/test_docs.py)."""
 from __future__ import annotations
 
 import json
@@ -115,50 +115,12 @@ def test_info_by_name_unknown_is_one_line_error(capsys, tmp_path, monkeypatch):
 
 # -- documentation inside the repository -----------------------------------------------------------
 
-DOCS = [ROOT / "README.md", ROOT / "notebooks" / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-LINK = re.compile(r"(?<!\!)\[[^\]]*\]\(([^)\s]+)\)|!\[[^\]]*\]\(([^)\s]+)\)")
-
-
-def _links(path: Path):
-    text = path.read_text()
-    text = re.sub(r"```.*?```", "", text, flags=re.S)  # code blocks hold examples, not links
-    for m in LINK.finditer(text):
-        yield m.group(1) or m.group(2)
-
-
-@pytest.mark.parametrize("doc", DOCS, ids=lambda p: str(p.relative_to(ROOT)))
-def test_every_link_resolves_inside_the_repository(doc):
-    assert doc.is_file()
-    bad = []
-    for target in _links(doc):
-        if target.startswith("#"):
-            continue
-        if re.match(r"^[a-z][a-z0-9+.-]*:", target):  # http:, https:, file:, mailto:, ...
-            bad.append(f"{target} (a link outside the repository)")
-            continue
-        resolved = (doc.parent / target.split("#")[0]).resolve()
-        if ROOT not in resolved.parents and resolved != ROOT:
-            bad.append(f"{target} (outside the repository)")
-        elif not resolved.exists():
-            bad.append(f"{target} (no such file)")
-    assert not bad, f"{doc.relative_to(ROOT)}: " + "; ".join(bad)
-
-
 def test_api_and_conventions_documents_exist_and_are_linked():
     readme = (ROOT / "README.md").read_text()
     for doc in ("docs/api.md", "docs/conventions.md"):
         assert (ROOT / doc).is_file(), doc
         assert f"]({doc})" in readme, f"README does not link {doc}"
     assert "../shared" not in readme
-
-
-def test_api_document_names_every_public_robot_method():
-    api = (ROOT / "docs" / "api.md").read_text()
-    public = [n for n in dir(scara_sym.Robot) if not n.startswith("_")]
-    missing = [n for n in public if n not in api]
-    assert not missing, f"docs/api.md does not mention Robot.{', Robot.'.join(missing)}"
-    for name in scara_sym.__all__:
-        assert name in api, f"docs/api.md does not mention scara_sym.{name}"
 
 
 def test_readme_robot_file_example_has_its_own_name():
