@@ -10,11 +10,24 @@ The default comes from the environment variable SCARA_SYM_BACKEND, else "auto".
 
 For each Function f, `casadi.CodeGenerator` writes one C file holding f, `f.map(CHUNK, "serial")`
 and `f.map(SMALL_CHUNK, "serial")`; the C compiler ($CC, else `cc`) builds it with FLAGS into
-`<cache>/compiled/<sha256>.so`, where <cache> is $SCARA_SYM_CACHE or ~/.cache/scara_sym and the
-sha256 covers the C source, the compiler (path, full `--version` text), FLAGS, the machine type
-and the CasADi version. A library that exists is loaded, never rebuilt. A build writes to a
-temporary file in the same folder and renames it into place (os.replace), so two processes
-building the same library at once both end up with one valid file.
+`<cache>/compiled/<key>-<sha256>.so` (its C source beside it as <key>.c), where <cache> is
+$SCARA_SYM_CACHE or ~/.cache/scara_sym, the key is the sha256 of the C source, the compiler (path,
+full `--version` text), FLAGS, the machine type and the CasADi version, and <sha256> is the
+sha256 of the library file itself. The library also exports `scara_sym_key()`, returning the key.
+
+A library is verified before it is loaded: its bytes must hash to the checksum in its name (read
+before dlopen, so a truncated or damaged file is never mapped: it would crash the process), and
+after loading it must report the key of its entry (a library of another Function or parameter
+set, even under a self-consistent name, is refused). One that fails, or a `<key>*.so` without a
+checksum in its name (the layout of scara-sym before this check), is not loaded: a CacheWarning
+names the file and what was wrong, the file is removed and the library rebuilt. Verification
+costs one sha256 of a ~55 kB file per Function and process (about 0.1 ms). A verified library is
+loaded, never rebuilt. A build works in a private temporary folder inside the cache folder
+(compiling `<key>.c` from there, so the bytes depend only on the source and the compiler) and
+renames the finished library into place (os.replace): the name always matches the content, and
+two processes building the same library at once both end up with a valid file (the same one with
+a deterministic compiler such as gcc or clang). Nothing else in the cache folder is ever loaded
+(the compiler probe `probe-*.so` is only built, to show the compiler works).
 
 A Function is compiled on its first call (0.1-0.15 s each, 1.3 s for all eleven of the default
 robot, measured with gcc 12 on a 2-CPU x86-64 VM; nothing is printed; the logger
@@ -28,6 +41,7 @@ and the mapped one give identical bits, and the interpreter agrees to round-off.
 """
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import logging
 import os
@@ -47,8 +61,8 @@ import casadi as ca
 
 from .errors import InputError, ScaraSymError
 
-__all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "Compiler", "find_compiler",
-           "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build"]
+__all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "CacheWarning", "Compiler",
+           "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build"]
 
 #: points per call of the compiled map: a batch of N points is ceil(N / CHUNK) calls ...
 CHUNK = 1024
@@ -68,6 +82,11 @@ class CompileError(ScaraSymError):
 
 class CompilerWarning(UserWarning):
     """The compiled backend is unavailable; the CasADi interpreter is used instead."""
+
+
+class CacheWarning(UserWarning):
+    """A library in the cache of compiled code failed verification: it was not loaded, but removed
+    and rebuilt."""
 
 
 # -------------------------------------------------------------------------------------------------
@@ -98,8 +117,8 @@ def _label(version_text: str, exe: str) -> str:
     return f"{family} {found[-1]}" if found else family
 
 
-def _run(cmd, timeout: float = 300.0) -> subprocess.CompletedProcess:
-    return subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+def _run(cmd, timeout: float = 300.0, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL, cwd=cwd)
 
 
 def _why(p: subprocess.CompletedProcess) -> str:
@@ -142,9 +161,9 @@ def _probe(cmd: tuple[str, ...], folder: Path) -> Compiler:
     identity = "\n".join([os.path.realpath(exe), *cmd[1:], version.strip(), " ".join(FLAGS), platform.system(),
                           platform.machine(), f"casadi {ca.__version__}"])
     compiler = Compiler(cmd, exe, _label(version, exe), identity)
-    probe = folder / f"probe-{hashlib.sha256(identity.encode()).hexdigest()[:24]}.so"
-    if not probe.is_file():
-        _compile("int scara_sym_probe(void) { return 42; }\n", probe, compiler)
+    probe = f"probe-{hashlib.sha256(identity.encode()).hexdigest()[:24]}"
+    if not (folder / f"{probe}.so").is_file():  # built, never loaded
+        _compile("int scara_sym_probe(void) { return 42; }\n", folder, probe, compiler, checksum_in_name=False)
     return compiler
 
 
@@ -154,34 +173,90 @@ def cache_folder() -> Path:
     return Path(root) / "compiled"
 
 
-def _compile(source: str, target: Path, compiler: Compiler) -> None:
-    """Build `source` into the shared library `target`, atomically: a temporary file in the same
-    folder, then os.replace (the C source is kept next to it, as <hash>.c)."""
-    tag = f".tmp-{os.getpid()}-{secrets.token_hex(4)}"
-    c_tmp = target.with_name(target.stem + tag + ".c")
-    so_tmp = target.with_name(target.stem + tag + target.suffix)
+def _sha256_file(path: Path) -> str:
+    """The sha256 of a file's bytes (hex)."""
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_in_name: bool = True) -> Path:
+    """Build `source` into a shared library in `folder`, atomically, and return its path:
+    `<stem>-<sha256 of the library>.so` (or `<stem>.so` without checksum_in_name), the C source
+    kept beside it as <stem>.c. The build happens in a private temporary folder inside `folder`,
+    compiling `<stem>.c` from there (so that the library's bytes depend on the source and the
+    compiler only, not on a temporary name), and the results are moved into place with os.replace."""
+    work = folder / f"{stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}"
+    shown = " ".join(compiler.command)
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        c_tmp.write_text(source, encoding="utf-8")
+        work.mkdir(parents=True)
+        (work / f"{stem}.c").write_text(source, encoding="utf-8")
         t0 = time.perf_counter()
         try:
-            p = _run([compiler.path, *compiler.command[1:], *FLAGS, str(c_tmp), "-o", str(so_tmp), "-lm"])
+            p = _run([compiler.path, *compiler.command[1:], *FLAGS, f"{stem}.c", "-o", "lib.so", "-lm"], cwd=work)
         except (OSError, subprocess.SubprocessError) as e:
-            raise CompileError(f"the C compiler {' '.join(compiler.command)!r} does not run ({e})") from None
-        if p.returncode != 0 or not so_tmp.is_file():
-            raise CompileError(f"the C compiler {' '.join(compiler.command)!r} failed on {target.stem[:12]}...c "
-                               f"({_why(p)})")
-        os.replace(so_tmp, target)
-        os.replace(c_tmp, target.with_suffix(".c"))
+            raise CompileError(f"the C compiler {shown!r} does not run ({e})") from None
+        if p.returncode != 0 or not (work / "lib.so").is_file():
+            raise CompileError(f"the C compiler {shown!r} failed on {stem[:12]}...c ({_why(p)})")
+        target = folder / (f"{stem}-{_sha256_file(work / 'lib.so')}.so" if checksum_in_name else f"{stem}.so")
+        os.replace(work / "lib.so", target)
+        os.replace(work / f"{stem}.c", folder / f"{stem}.c")
         _log.info("compiled %s in %.2f s", target, time.perf_counter() - t0)
+        return target
     except OSError as e:
-        raise CompileError(f"cannot write the compiled code to {target.parent} ({e})") from None
+        raise CompileError(f"cannot write the compiled code to {folder} ({e})") from None
     finally:
-        for tmp in (c_tmp, so_tmp):
-            try:
-                tmp.unlink()
-            except OSError:
-                pass
+        shutil.rmtree(work, ignore_errors=True)
+
+
+_CHECKED_NAME = re.compile(r"(?P<key>[0-9a-f]{64})-(?P<sha>[0-9a-f]{64})\.so")
+_KEY_SYMBOL = "scara_sym_key"
+
+
+def _key_function(key: str) -> str:
+    """C for the function every library exports: the key of its cache entry."""
+    return (f"\n/* the cache key of this library (scara_sym.compiled) */\n"
+            f"CASADI_SYMBOL_EXPORT const char* {_KEY_SYMBOL}(void) {{ return \"{key}\"; }}\n")
+
+
+def _verified(folder: Path, key: str) -> tuple[Path | None, list[tuple[Path, str]]]:
+    """(a library of the entry `key` whose bytes match the checksum in its name, or None;
+    [(file, what is wrong), ...] for every other file of the entry). Reads, never loads."""
+    good, bad = None, []
+    try:
+        candidates = sorted(folder.glob(f"{key}*.so"))
+    except OSError:
+        candidates = []
+    for path in candidates:
+        m = _CHECKED_NAME.fullmatch(path.name)
+        if m is None or m["key"] != key:
+            bad.append((path, "no checksum in its name (written by an older scara-sym, or put there by hand)"))
+            continue
+        try:
+            got = _sha256_file(path)
+        except OSError as e:
+            bad.append((path, f"unreadable ({e.strerror or e})"))
+            continue
+        if got != m["sha"]:
+            bad.append((path, f"its sha256 {got[:16]}... does not match the {m['sha'][:16]}... in its name "
+                              f"(truncated, damaged or replaced after it was built; {path.stat().st_size} bytes)"))
+        elif good is None:
+            good = path
+    return good, bad
+
+
+def _distrust(path: Path, why: str, name: str, rebuilt: bool) -> None:
+    """Warn (once: the file is removed) that a cached library is not loaded, and why."""
+    try:
+        path.unlink()
+    except FileNotFoundError:
+        pass
+    except OSError as e:
+        why += f"; it cannot be removed ({e.strerror or e})"
+    warnings.warn(f"scara-sym: the cached compiled library {path} of {name} is not trusted: {why}; it was not loaded"
+                  + (" and the library was rebuilt" if rebuilt else ""), CacheWarning, stacklevel=4)
+
+
+class _Untrusted(Exception):
+    """A library passed its checksum but reports the key of another cache entry."""
 
 
 # -------------------------------------------------------------------------------------------------
@@ -195,7 +270,8 @@ _LOADED_MAX = 256
 
 def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL_CHUNK)):
     """(single, [(K, mapped), ...]): f and f.map(K, "serial") for each K in `chunks`, as compiled
-    Functions (casadi.external) from one library in `folder`, built if missing. Raises CompileError."""
+    Functions (casadi.external) from one library in `folder`, built if missing, rebuilt (with a
+    CacheWarning) if the one there fails verification. Raises CompileError."""
     base = f"scara_sym_{f.name()}"
     chunks = sorted({int(k) for k in chunks}, reverse=True)
     mapped = [f.map(f"{base}_map{k}", "serial", k, [], []) for k in chunks]
@@ -204,28 +280,49 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     for fm in mapped:
         cg.add(fm)
     source = cg.dump()
-    digest = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
-    if digest in _LOADED:
-        return _LOADED[digest]
-    target = folder / f"{digest}.so"
-    fresh = not target.is_file()
+    key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
+    if key in _LOADED:
+        return _LOADED[key]
+    folder = Path(folder)
+    source += _key_function(key)
+    target, bad = _verified(folder, key)
+    fresh = target is None
+    for path, why in bad:
+        _distrust(path, why, f.name(), rebuilt=fresh)
     if fresh:
-        _compile(source, target, compiler)
+        target = _compile(source, folder, key, compiler)
     try:
-        loaded = _load(f, mapped, target)
+        loaded = _load(f, mapped, target, key)
+    except _Untrusted as e:
+        _distrust(target, str(e), f.name(), rebuilt=True)
+        target, fresh = _compile(source, folder, key, compiler), True
+        loaded = _load(f, mapped, target, key)
     except CompileError:
         if fresh:
             raise
         _log.info("rebuilding %s: it does not load", target)
-        _compile(source, target, compiler)  # a library that does not load is rebuilt once
-        loaded = _load(f, mapped, target)
+        target = _compile(source, folder, key, compiler)  # a library that does not load is rebuilt once
+        loaded = _load(f, mapped, target, key)
     if len(_LOADED) >= _LOADED_MAX:
         _LOADED.pop(next(iter(_LOADED)))
-    _LOADED[digest] = loaded
+    _LOADED[key] = loaded
     return loaded
 
 
-def _load(f: ca.Function, mapped, target: Path):
+def _load(f: ca.Function, mapped, target: Path, key: str):
+    """The compiled Functions from the verified library `target`, after it has reported `key`.
+    Raises _Untrusted (another key) or CompileError (does not load, or does not match f)."""
+    try:
+        reported = getattr(ctypes.CDLL(str(target)), _KEY_SYMBOL)
+        reported.restype, reported.argtypes = ctypes.c_char_p, []
+        reported = reported().decode("ascii", "replace")
+    except AttributeError:
+        raise _Untrusted(f"it exports no {_KEY_SYMBOL}() (not built by scara-sym)") from None
+    except OSError as e:
+        raise CompileError(f"{target}: cannot load the compiled {f.name()} ({str(e).strip()[:200]})") from None
+    if reported != key:
+        raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}... "
+                         f"(the library of another Function or parameter set)")
     try:
         single = ca.external(f.name(), str(target))
         maps = [ca.external(fm.name(), str(target)) for fm in mapped]
@@ -288,8 +385,8 @@ class CompiledBackend:
     def description(self) -> str:
         if self.failed:
             return f"interpreted (casadi SX VM; {self.failed})"
-        return (f"compiled ({self.compiler.label} {FLAGS[0]}, cache {self.folder}{os.sep}<sha256>.so "
-                f"per function, built on first call)")
+        return (f"compiled ({self.compiler.label} {FLAGS[0]}, cache {self.folder}{os.sep}<key>-<sha256>.so "
+                f"per function, verified on load, built on first call)")
 
     def register(self, user) -> None:
         """A FastFunction to switch to the interpreter should building fail (user._use_interpreter())."""

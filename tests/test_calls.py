@@ -268,7 +268,7 @@ def test_no_recompilation_when_the_library_exists(monkeypatch, tmp_path, interp)
     q = np.array([0.3, -0.7, 0.12, 1.1])
     T = scara_sym.load(backend="compiled").fk(q)
     (lib,) = _libraries(folder)
-    assert (folder / lib).with_suffix(".c").is_file()
+    assert (folder / f"{lib[:64]}.c").is_file()  # <key>-<sha256>.so and its source <key>.c
     assert not list(folder.glob("*.tmp-*"))
     stat = (folder / lib).stat()
 
