@@ -385,8 +385,8 @@ class CompiledBackend:
     def description(self) -> str:
         if self.failed:
             return f"interpreted (casadi SX VM; {self.failed})"
-        return (f"compiled ({self.compiler.label} {FLAGS[0]}, cache {self.folder}{os.sep}<key>-<sha256>.so "
-                f"per function, verified on load, built on first call)")
+        return (f"compiled ({self.compiler.label} {FLAGS[0]}, cache {self.folder}{os.sep}<sha256>.so "
+                f"per function, built on first call)")
 
     def register(self, user) -> None:
         """A FastFunction to switch to the interpreter should building fail (user._use_interpreter())."""

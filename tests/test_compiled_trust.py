@@ -7,6 +7,7 @@ Each damaged cache is loaded in a fresh process, so that a crash in dlopen (SIGB
 before the fix) shows as a failed test with the signal, not as a dead pytest."""
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
@@ -93,6 +94,10 @@ def cache(tmp_path, reference):
     return folder, folder / first["own"], folder / first["foreign"]
 
 
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 @pytest.fixture(scope="module")
 def reference():
     """The mass matrix at Q from CasADi's SX interpreter (no C code)."""
@@ -166,7 +171,7 @@ def test_a_library_reporting_another_key_is_not_trusted(cache, reference):
     key = own.name[:64]
     for p in folder.glob(f"{key}*.so"):
         p.unlink()
-    disguised = folder / f"{key}-{compiled._sha256_file(foreign)}.so"
+    disguised = folder / f"{key}-{_sha256(foreign)}.so"
     shutil.copyfile(foreign, disguised)
     _check(_later_run(folder), reference, disguised, "built for")
     _check_clean(folder, reference)
@@ -188,5 +193,26 @@ def test_the_library_name_carries_its_checksum(cache):
     folder, own, foreign = cache
     for lib in (own, foreign):
         key, _, sha = lib.stem.partition("-")
-        assert len(key) == 64 and sha == compiled._sha256_file(lib)
+        assert len(key) == 64 and sha == _sha256(lib)
         assert (folder / f"{key}.c").is_file()
+
+
+def test_a_loaded_library_keeps_working_when_its_entry_is_rebuilt(cache, reference, monkeypatch):
+    # a Robot of this process uses the library; the file is then replaced by a damaged copy (a new
+    # file, as a copy tool that writes elsewhere and renames does) and a later Robot rebuilds it
+    folder, own, _ = cache
+    monkeypatch.setenv("SCARA_SYM_CACHE", str(folder.parent))
+    monkeypatch.delenv("SCARA_SYM_BACKEND", raising=False)
+    monkeypatch.setattr(compiled, "_LOADED", {})
+    first = scara_sym.load(backend="compiled")
+    np.testing.assert_allclose(first.mass_matrix(np.array(Q)), reference, rtol=1e-13, atol=1e-13)
+    data = own.read_bytes()
+    own.unlink()
+    own.write_bytes(data[: len(data) // 3])
+    compiled._LOADED.clear()
+    with pytest.warns(compiled.CacheWarning, match="does not match"):
+        second = scara_sym.load(backend="compiled")
+        M2 = second.mass_matrix(np.array(Q))
+    np.testing.assert_allclose(M2, reference, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(first.mass_matrix(np.array(Q)), reference, rtol=1e-13, atol=1e-13)
+    assert _sha256(own) == own.stem.partition("-")[2]  # the entry is whole again
