@@ -231,13 +231,14 @@ def _verified(folder: Path, key: str) -> tuple[Path | None, list[tuple[Path, str
             bad.append((path, "no checksum in its name (written by an older scara-sym, or put there by hand)"))
             continue
         try:
-            got = _sha256_file(path)
+            data = path.read_bytes()
         except OSError as e:
             bad.append((path, f"unreadable ({e.strerror or e})"))
             continue
+        got = hashlib.sha256(data).hexdigest()
         if got != m["sha"]:
             bad.append((path, f"its sha256 {got[:16]}... does not match the {m['sha'][:16]}... in its name "
-                              f"(truncated, damaged or replaced after it was built; {path.stat().st_size} bytes)"))
+                              f"(truncated, damaged or replaced after it was built; {len(data)} bytes)"))
         elif good is None:
             good = path
     return good, bad
@@ -291,18 +292,19 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
         _distrust(path, why, f.name(), rebuilt=fresh)
     if fresh:
         target = _compile(source, folder, key, compiler)
-    try:
-        loaded = _load(f, mapped, target, key)
-    except _Untrusted as e:
-        _distrust(target, str(e), f.name(), rebuilt=True)
+    while True:  # at most twice: a cached library that does not load, or reports another key, is rebuilt once
+        try:
+            loaded = _load(f, mapped, target, key)
+            break
+        except _Untrusted as e:
+            if fresh:
+                raise CompileError(f"{target}: the library just built for {f.name()} is wrong: {e}") from None
+            _distrust(target, str(e), f.name(), rebuilt=True)
+        except CompileError:
+            if fresh:
+                raise
+            _log.info("rebuilding %s: it does not load", target)
         target, fresh = _compile(source, folder, key, compiler), True
-        loaded = _load(f, mapped, target, key)
-    except CompileError:
-        if fresh:
-            raise
-        _log.info("rebuilding %s: it does not load", target)
-        target = _compile(source, folder, key, compiler)  # a library that does not load is rebuilt once
-        loaded = _load(f, mapped, target, key)
     if len(_LOADED) >= _LOADED_MAX:
         _LOADED.pop(next(iter(_LOADED)))
     _LOADED[key] = loaded

@@ -216,3 +216,31 @@ def test_a_loaded_library_keeps_working_when_its_entry_is_rebuilt(cache, referen
     np.testing.assert_allclose(M2, reference, rtol=1e-13, atol=1e-13)
     np.testing.assert_allclose(first.mass_matrix(np.array(Q)), reference, rtol=1e-13, atol=1e-13)
     assert _sha256(own) == own.stem.partition("-")[2]  # the entry is whole again
+
+
+# a compiler that builds some other library than the one asked for (no scara_sym_key in it)
+_WRONG_CC = """#!/bin/sh
+case "$*" in *--version*|*probe-*) exec cc "$@" ;; esac
+out=""; prev=""
+for a in "$@"; do [ "$prev" = "-o" ] && out="$a"; prev="$a"; done
+printf 'int scara_sym_nothing = 1;\\n' > "$out.c"
+exec cc -O2 -fPIC -shared "$out.c" -o "$out"
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="uses a POSIX shell script as the compiler")
+def test_a_fresh_build_that_fails_verification_follows_the_fallback_policy(monkeypatch, tmp_path, reference):
+    monkeypatch.setenv("SCARA_SYM_CACHE", str(tmp_path))
+    monkeypatch.delenv("SCARA_SYM_BACKEND", raising=False)
+    monkeypatch.setattr(compiled, "_LOADED", {})
+    cc = tmp_path / "wrong-cc"
+    cc.write_text(_WRONG_CC)
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    robot = scara_sym.load(backend="auto")
+    with pytest.warns(compiled.CompilerWarning, match="just built for mass_matrix is wrong: it exports no scara_sym_key"):
+        M = robot.mass_matrix(np.array(Q))
+    np.testing.assert_array_equal(M, reference)  # the interpreter's
+    assert robot.backend.startswith("interpreted")
+    with pytest.raises(compiled.CompileError, match="exports no scara_sym_key"):
+        scara_sym.load(backend="compiled").mass_matrix(np.array(Q))
