@@ -298,6 +298,10 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
             break
         except _Untrusted as e:
             if fresh:
+                try:
+                    target.unlink()
+                except OSError:
+                    pass
                 raise CompileError(f"{target}: the library just built for {f.name()} is wrong: {e}") from None
             _distrust(target, str(e), f.name(), rebuilt=True)
         except CompileError:

@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 import textwrap
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -242,5 +243,8 @@ def test_a_fresh_build_that_fails_verification_follows_the_fallback_policy(monke
         M = robot.mass_matrix(np.array(Q))
     np.testing.assert_array_equal(M, reference)  # the interpreter's
     assert robot.backend.startswith("interpreted")
-    with pytest.raises(compiled.CompileError, match="exports no scara_sym_key"):
-        scara_sym.load(backend="compiled").mass_matrix(np.array(Q))
+    assert not [p for p in (tmp_path / "compiled").glob("*.so") if not p.name.startswith("probe-")]  # not kept
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(compiled.CompileError, match="exports no scara_sym_key"):
+            scara_sym.load(backend="compiled").mass_matrix(np.array(Q))
