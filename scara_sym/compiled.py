@@ -253,7 +253,7 @@ def _distrust(path: Path, why: str, name: str, rebuilt: bool) -> None:
     except OSError as e:
         why += f"; it cannot be removed ({e.strerror or e})"
     warnings.warn(f"scara-sym: the cached compiled library {path} of {name} is not trusted: {why}; it was not loaded"
-                  + (" and the library was rebuilt" if rebuilt else ""), CacheWarning, stacklevel=4)
+                  + (", and the library is rebuilt" if rebuilt else ""), CacheWarning, stacklevel=4)
 
 
 class _Untrusted(Exception):
