@@ -155,10 +155,19 @@ def _identifier(name: str) -> str:
     return name
 
 
-def _c_comment(header_comment: str) -> str:
+def c_comment_text(text: str) -> str:
+    """`text` made safe inside a C block comment: no `*/` to close it early, no `/*` (a -Wcomment
+    warning), no character that is not printable (line breaks are the caller's)."""
+    text = "".join(ch if ch.isprintable() else " " for ch in text)
+    while "*/" in text or "/*" in text:
+        text = text.replace("*/", "* /").replace("/*", "/ *")
+    return text
+
+
+def c_comment(header_comment: str) -> str:
     """The generated-file banner (Python comment lines) as a C comment."""
     lines = [ln[2:] if ln.startswith("# ") else ln.lstrip("#") for ln in header_comment.strip().splitlines()]
-    return "/* " + "\n   ".join(lines) + " */\n"
+    return "/* " + "\n   ".join(c_comment_text(ln) for ln in lines) + " */\n"
 
 
 def _c_float(x: float) -> str:
@@ -640,7 +649,7 @@ def write_embedded_c(funcs: dict, folder: str | Path, name: str, header_comment:
     folder = Path(folder)
     name = _identifier(name)
     entries = [_Entry(k, f, name) for k, f in funcs.items()]
-    banner = _c_comment(header_comment)
+    banner = c_comment(header_comment)
     code = _casadi_code(entries, name, avoid_stack)
     tv = make_test_vectors({e.key: e.f for e in entries}, spec, count=count, seed=seed)
     docs = _docs(spec)

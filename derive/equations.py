@@ -4,14 +4,47 @@ Two readings of each dynamic quantity: the general one (every parameter a symbol
 parametric Functions use it) and this robot's (parameters that are zero in its file set to
 zero), which is where the textbook structure shows: for the tutorial's SCARA, M depends on
 q2 alone.
+
+Text from the robot file (description, joint names) goes in through `markdown_text`: one line,
+Markdown's and HTML's special characters escaped, so it can neither break the D-H table nor add
+a heading, a tag or a formula. The banner's comment holds only `safe_name`/`safe_command` text.
 """
 from __future__ import annotations
+
+import re
 
 import sympy as sp
 
 from .kinematics import _rx, _rz, _tx, _tz, tidy
+from .python_writer import safe_command, safe_name
 
 _MATS = {"Rx": _rx, "Rz": _rz, "Tx": _tx, "Tz": _tz}
+
+
+#: characters a backslash makes literal in (GitHub-flavoured) Markdown; & < > become entities
+_MD_ESCAPE = set("\\`*_[]#|$~")
+_MD_ENTITY = {"&": "&amp;", "<": "&lt;", ">": "&gt;"}
+
+
+def markdown_text(text: str) -> str:
+    """`text` as literal Markdown on one line: line breaks and runs of white space become one
+    space, characters that are not printable are dropped, & < > are written as entities (no HTML
+    tag or comment), and the characters Markdown reads as markup (backslash, backtick, * _ [ ] # |
+    $ ~) are backslash-escaped (no emphasis, link, heading, table cell or formula); a leading
+    - + = or "1." is escaped too (no list, rule or heading underline)."""
+    text = " ".join(str(text).split())
+    out = []
+    for ch in text:
+        if ch in _MD_ENTITY:
+            out.append(_MD_ENTITY[ch])
+        elif ch in _MD_ESCAPE:
+            out.append("\\" + ch)
+        elif ch.isprintable():
+            out.append(ch)
+    s = "".join(out)
+    if s[:1] in ("-", "+", "="):
+        s = "\\" + s
+    return re.sub(r"^(\d+)([.)])", r"\1\\\2", s)
 
 
 def _latex(e) -> str:
@@ -49,10 +82,10 @@ def equations_markdown(d, command: str) -> str:
     groups = dyn.groups.substitution()
     gzero = {k: sp.Integer(0) for k, e in groups.items() if sp.expand(e.xreplace(zero)) == 0}
     special = lambda e: sp.expand(e.xreplace(zero).xreplace(gzero))  # noqa: E731
-    L = [f"<!-- GENERATED FILE - DO NOT EDIT. Made by scara-sym from {spec.source.split('/')[-1]} "
-         f"(sha256 {spec.text_sha256[:16]}...). Regenerate with: {command} -->",
+    L = [f"<!-- GENERATED FILE - DO NOT EDIT. Made by scara-sym from {safe_name(spec.source)} "
+         f"(sha256 {spec.text_sha256[:16]}...). Regenerate with: {safe_command(command)} -->",
          f"# Closed forms of `{spec.name}` ({spec.joint_types}, {spec.convention} D-H)", "",
-         spec.description, "",
+         markdown_text(spec.description), "",
          "Every formula below is what the generated Functions compute; the derivation writes this file. "
          "Conventions: SI units, joint variables $q_i$; revolute $\\theta_i = q_i + \\text{offset}_i$, "
          "prismatic $d_i = q_i + \\text{offset}_i$; inertia about the centre of mass in the link frame.", ""]
@@ -67,7 +100,7 @@ def equations_markdown(d, command: str) -> str:
             if j.type == "prismatic" else f"{j.d:g}"
         tv = f"$q_{{{i + 1}}}$" + (f" + {j.offset:g}" if j.offset and j.type == "revolute" else "") \
             if j.type == "revolute" else f"{j.theta:g}"
-        L.append(f"| {i + 1} ({j.name}) | {j.alpha:g} | {j.a:g} | {dv} | {tv} | {j.type} | [{j.qlim[0]:g}, {j.qlim[1]:g}] |")
+        L.append(f"| {i + 1} ({markdown_text(j.name)}) | {j.alpha:g} | {j.a:g} | {dv} | {tv} | {j.type} | [{j.qlim[0]:g}, {j.qlim[1]:g}] |")
     L += ["", "Lengths kept as symbols: " + ", ".join(f"${names[s]} = {v:g}$ m" for s, v in
                                                      sorted(sym.consts.items(), key=lambda kv: kv[0].name)) + ".", ""]
 

@@ -5,11 +5,21 @@ form after common-subexpression elimination; `functions(p)` folds a parameter ve
 numbers into them (constant folding leaves only the arithmetic that depends on the state),
 `parametric_functions()` keeps p as an input. Output is deterministic: sorted names,
 canonical CSE order, floats printed with repr.
+
+Text from outside (a path, a command line) reaches the generated files only through
+`safe_name` and `safe_command`, which keep [A-Za-z0-9._/-] and replace everything else: no
+newline can end the banner's comment and start a statement, no `*/` or `-->` can close a C or
+HTML comment early.
 """
 from __future__ import annotations
 
+import re
+from pathlib import PurePath
+
 import sympy as sp
 from sympy.printing.str import StrPrinter
+
+from scara_sym.errors import DerivationError
 
 from .dynamics import StepNeg, StepPos
 
@@ -17,6 +27,57 @@ HEADER = '''\
 # GENERATED FILE - DO NOT EDIT. Made by scara-sym {version} from the robot file {source}
 # (sha256 {sha}). Regenerate with: {command}
 '''
+
+#: characters a path or command may keep in a generated file's banner
+_PATH_CHARS = re.compile(r"[A-Za-z0-9._/-]+")
+_NOT_NAME_CHAR = re.compile(r"[^A-Za-z0-9._-]")
+_NOT_PATH_CHAR = re.compile(r"[^A-Za-z0-9._/-]")
+
+
+def safe_name(path) -> str:
+    """The base name of `path` with every character outside [A-Za-z0-9._-] replaced by '_' (and a
+    leading '-' too, so it never reads as an option): what a banner may say about a file."""
+    base = PurePath(str(path).replace("\\", "/")).name
+    base = _NOT_NAME_CHAR.sub("_", base)
+    if base.startswith("-"):
+        base = "_" + base[1:]
+    return base if base not in ("", ".", "..") else "_"
+
+
+def safe_path(path) -> str:
+    """`path` as typed when every character is in [A-Za-z0-9._/-] and it does not start with '-';
+    else its `safe_name`. For the pieces of a regenerate command."""
+    text = str(path)
+    if _PATH_CHARS.fullmatch(text) and not text.startswith("-"):
+        return text
+    return safe_name(text)
+
+
+def safe_command(command: str) -> str:
+    """A command line reduced to words of [A-Za-z0-9._/=-] (other characters replaced by '_',
+    whitespace and line breaks collapsed to one space): safe inside a Python, C or HTML comment."""
+    return " ".join(_NOT_PATH_CHAR.sub("_", word) for word in str(command).split()) or "scara-sym derive"
+
+
+def regenerate_command(robot_file=None, out_dir=None) -> str:
+    """`scara-sym derive [ROBOT] [-o DIR]` from safe pieces (`safe_path`)."""
+    words = ["scara-sym", "derive"]
+    if robot_file is not None:
+        words.append(safe_path(robot_file))
+    if out_dir is not None:
+        words += ["-o", safe_path(out_dir)]
+    return " ".join(words)
+
+
+_SHA256 = re.compile(r"[0-9a-f]{64}")
+
+
+def header_text(version: str, source, sha: str, command: str) -> str:
+    """The banner of every generated file (Python comment lines): the robot file's `safe_name`,
+    its sha256 and the `safe_command` that regenerates it."""
+    if not _SHA256.fullmatch(sha):
+        raise DerivationError(f"not a sha256 hex digest: {sha!r}")
+    return HEADER.format(version=version, source=safe_name(source), sha=sha, command=safe_command(command))
 
 
 class CasadiPrinter(StrPrinter):

@@ -363,6 +363,7 @@ class Robot:
 def _derive_cached(path: Path, progress) -> Path:
     """A robot file's generated folder in the user cache, derived on first use (keyed by content hash)."""
     from .derive.pipeline import derive, write_generated
+    from .derive.python_writer import regenerate_command
 
     raw = path.read_bytes()
     spec = parse_robot(raw, source=str(path))
@@ -372,7 +373,7 @@ def _derive_cached(path: Path, progress) -> Path:
     if not (folder / "manifest.json").is_file():
         d = derive(spec, raw, progress=progress)
         try:
-            write_generated(d, folder, command=f"scara-sym derive {path} -o {folder}", progress=progress)
+            write_generated(d, folder, command=regenerate_command(path, folder), progress=progress)
         except OSError:
             if not (folder / "manifest.json").is_file():  # another process may have won the race
                 raise
