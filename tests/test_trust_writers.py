@@ -115,7 +115,10 @@ def test_a_path_of_code_runs_nothing_and_adds_nothing(tmp_path, monkeypatch):
     assert code == 0, err
     robot = scara_sym.load(out, backend="interpreted")  # loading runs the module again
     assert robot.n == 4
+    cached = scara_sym.load(evil, progress=lambda m: None, backend="interpreted")  # derived into the cache
     assert not list(tmp_path.rglob("PWNED")), "the file name ran as Python"
+    assert cached.manifest["regenerate"].startswith("scara-sym derive ")
+    assert not re.search(r"[^A-Za-z0-9._/ -]", cached.manifest["regenerate"]), cached.manifest["regenerate"]
 
     # Python: the same statements as the committed module (its comments are comments only)
     new = (out / "scara_tutorial.py").read_text()
@@ -310,7 +313,10 @@ _POLLER = textwrap.dedent("""
 
 
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="the one-step swap is renameat2 (Linux)")
-def test_a_reader_never_finds_the_folder_without_its_manifest(tmp_path, tutorial, heavier):
+def test_a_reader_never_finds_the_folder_without_its_manifest(tmp_path, tutorial, heavier, monkeypatch):
+    """Rewrites that change the content (the two robot files alternate): after every rename or removal
+    the rewrite makes, manifest.json is at the target path; and another process reading it in a
+    tight loop meanwhile never finds it absent."""
     target = tmp_path / "scara_tutorial"
     pipeline.write_generated(tutorial, target, progress=lambda m: None)
     probe_a, probe_b = tmp_path / "pa", tmp_path / "pb"
@@ -318,20 +324,44 @@ def test_a_reader_never_finds_the_folder_without_its_manifest(tmp_path, tutorial
     probe_b.mkdir()
     if not pipeline._exchange(probe_a, probe_b):
         pytest.skip("this file system cannot exchange two folders in one step")
+    steps = []
+
+    def watched(fn):
+        def call(*args, **kwargs):
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                steps.append((fn.__name__, (target / "manifest.json").is_file()))
+        return call
+
+    for mod, name in ((os, "replace"), (os, "rename"), (shutil, "rmtree")):
+        monkeypatch.setattr(mod, name, watched(getattr(mod, name)))
     stop = tmp_path / "stop"
     poller = subprocess.Popen([sys.executable, "-c", _POLLER, str(target / "manifest.json"), str(stop)],
                               stdout=subprocess.PIPE, text=True)
     try:
         assert poller.stdout.readline().strip() == "ready"
-        for k in range(6):  # each a real rewrite: the two robot files alternate
+        for k in range(3):  # each a real rewrite
             d = heavier if k % 2 == 0 else tutorial
             pipeline.write_generated(d, target, progress=lambda m: None, force=True)
             assert json.loads((target / "manifest.json").read_text())["robot_sha256"] == d.spec.text_sha256
     finally:
         stop.write_text("")
         checks, misses = map(int, poller.communicate(timeout=30)[0].split())
+    assert steps and all(present for _, present in steps), f"manifest.json absent after a step: {steps}"
     assert checks > 100
-    assert misses == 0, f"manifest.json was absent at {misses} of {checks} reads during 6 rewrites"
+    assert misses == 0, f"manifest.json was absent at {misses} of {checks} reads during 3 rewrites"
+
+
+def test_the_two_rename_swap_where_no_exchange_exists(tmp_path, tutorial, heavier, monkeypatch):
+    """Without renameat2 (another system, a file system that lacks it) the swap falls back to two
+    renames: the new folder is in place and nothing is left beside it."""
+    monkeypatch.setattr(pipeline, "_exchange", lambda a, b: False)
+    target = tmp_path / "x"
+    pipeline.write_generated(tutorial, target, progress=lambda m: None)
+    pipeline.write_generated(heavier, target, progress=lambda m: None, force=True)
+    assert json.loads((target / "manifest.json").read_text())["robot_sha256"] == heavier.spec.text_sha256
+    assert [p.name for p in tmp_path.iterdir()] == ["x"]
 
 
 # -- item 6: the code of another robot file is replaced only with --force -------------------------
