@@ -312,7 +312,7 @@ def _header(entries, name, spec, banner, docs, avoid_stack) -> str:
    {TOLERANCE:g} relative to the largest entry of each output, on the states of {name}_test_vectors.h).
    Example: cc -std=c99 -O2 {name}_example.c {name}_embedded.c -lm -o example && ./example
 
-   Conventions (scara-sym CONVENTIONS.md): SI units (m, rad, kg, s, N, N m), angles in rad.
+   Conventions (scara-sym docs/conventions.md): SI units (m, rad, kg, s, N, N m), angles in rad.
    Every array is flat and column-major (CasADi's order): entry (r, c) of an R x C matrix is
    X[r + R*c]; a 4x4 pose T holds its position in T[12], T[13], T[14].
 

@@ -212,7 +212,7 @@ def module_source(d: Derivation, command: str) -> str:
     out = [header_text(VERSION, spec.source, spec.text_sha256, command)]
     out.append(f'"""Closed forms of robot {spec.name!r} ({spec.joint_types}), rebuilt as CasADi Functions.\n\n'
                f"Import and call `functions()` (numbers folded in) or `parametric_functions()` (parameter\n"
-               f'vector p as the last input). Conventions: scara-sym CONVENTIONS.md.\n"""\n')
+               f'vector p as the last input). Conventions: scara-sym docs/conventions.md.\n"""\n')
     out.append("import math  # noqa: F401\n\nimport casadi as ca\n\n")
     out.append(f"NAME = {spec.name!r}\nN = {spec.n}\nJOINT_TYPES = {spec.joint_types!r}\n"
                f"CONVENTION = {spec.convention!r}\nROBOT_SHA256 = {spec.text_sha256!r}\n")

@@ -12,7 +12,7 @@
 
 Sign conventions (every controller): a positive position error q_d - q gives a positive torque,
 a positive velocity (at rest target) a negative one; torques act in the joint's positive
-direction, as in tau = M qdd + C qd + G + F (CONVENTIONS.md).
+direction, as in tau = M qdd + C qd + G + F (docs/conventions.md).
 
 The protocol. A controller is digital: `simulate` evaluates it at the plant's samples t_k = k dt
 and holds its torque over each step (zero-order hold). `controller.build(ctx)` returns a `Law`:

@@ -4,7 +4,7 @@
     robot.inverse_dynamics(q, qd, qdd)       # (n,) or a batch (N, n)
 
 Every method takes one configuration (shape (n,)) or a batch (leading axis N) and returns
-float64 numpy arrays (CONVENTIONS.md). The CasADi Functions stay reachable: `robot.functions`
+float64 numpy arrays (docs/conventions.md). The CasADi Functions stay reachable: `robot.functions`
 (parameters folded in) and `robot.parametric_functions` (the parameter vector p as last input).
 A Robot is immutable; `with_params`, `without_motors` give new ones.
 """

@@ -417,7 +417,7 @@ def plot_sizing(report: SizingReport, path, title: str = "Motor sizing"):
 
 # -- Coulomb friction, exact and smooth -----------------------------------------------------------
 #
-# The exact Coulomb term of the equation of motion (CONVENTIONS.md), at the link side:
+# The exact Coulomb term of the equation of motion (docs/conventions.md), at the link side:
 #     Fc(qd) = |G| (Tc_pos [qd > 0] + Tc_neg [qd < 0]),   Tc_pos >= 0 >= Tc_neg,
 # jumps at qd = 0, which stalls variable-step integrators and breaks gradient-based optimisers.
 # The smooth version used here:

@@ -4,7 +4,7 @@
 the same questions as the runtime `Robot`, one configuration at a time (numpy float64 in and out).
 Nothing here comes from the sympy derivation or the generated code, so agreement is evidence.
 
-Conventions (CONVENTIONS.md), and how they map onto Pinocchio:
+Conventions (docs/conventions.md), and how they map onto Pinocchio:
 
 * D-H.  modified (Craig): ``T_{i-1,i} = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``, joint i
   about/along z_i.  standard: ``T_{i-1,i} = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``, joint i

@@ -9,7 +9,7 @@ separate test checks that the two agree.
 States: a numpy Generator with a fixed seed; q uniform within qlim, qd and qdd ~ N(0, 1) (qd is
 never exactly 0, where Coulomb friction switches); tau for forward dynamics is Pinocchio's inverse
 dynamics of (q, qd, qdd).  Every quantity is checked one state at a time and as a batch (leading
-axis N), with its type and shape (numpy float64, CONVENTIONS.md).
+axis N), with its type and shape (numpy float64, docs/conventions.md).
 
 Tolerance: |actual - ref| <= TOL * (|ref| + s) element-wise, s = max(1, max |ref| of that state):
 relative 1e-10 with an absolute floor at 1e-10 of the state's own scale.  Forward dynamics:
@@ -208,7 +208,7 @@ def test_coriolis_times_qd(case):
 
 
 def test_coriolis_matrix(case):
-    """The whole matrix: CONVENTIONS.md fixes C as the Christoffel one, which is unique."""
+    """The whole matrix: docs/conventions.md fixes C as the Christoffel one, which is unique."""
     n = case.spec.n
     C = _each(case, case.robot.coriolis, (n, n), "coriolis(q, qd)", case.Q, case.QD)
     assert_matches(C, case.want["coriolis"], "coriolis(q, qd) (Christoffel)", case)

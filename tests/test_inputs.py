@@ -1,4 +1,4 @@
-"""Bad numeric input gets a clear error, never a silent NaN; shapes follow CONVENTIONS.md."""
+"""Bad numeric input gets a clear error, never a silent NaN; shapes follow docs/conventions.md."""
 from __future__ import annotations
 
 import numpy as np

@@ -1,6 +1,6 @@
 """Checks of the Pinocchio reference (tests/pinocchio_ref.py) against plain numpy, sharing no code.
 
-The numpy model here composes the D-H link transforms written straight from CONVENTIONS.md, takes
+The numpy model here composes the D-H link transforms written straight from docs/conventions.md, takes
 derivatives by complex-step differentiation (exact to rounding: f'(q) = Im f(q + ih) / h, h = 1e-30)
 and by central differences, and builds the Lagrangian mass matrix
 ``M = sum_i m_i Jv_i^T Jv_i + Jw_i^T R_i I_i R_i^T Jw_i + diag(G^2 Jm)`` from per-link CoM
@@ -63,7 +63,7 @@ def _trans(x, y, z):
 
 
 def np_link_transform(spec, i, qi):
-    """T_{i-1,i} of joint i (0-based index) at joint value qi, straight from CONVENTIONS.md."""
+    """T_{i-1,i} of joint i (0-based index) at joint value qi, straight from docs/conventions.md."""
     jt = spec.joints[i]
     if jt.type == "revolute":
         theta, d = qi + jt.offset, jt.d

@@ -3,7 +3,7 @@
 """Closed forms of robot 'scara_tutorial' (RRPR), rebuilt as CasADi Functions.
 
 Import and call `functions()` (numbers folded in) or `parametric_functions()` (parameter
-vector p as the last input). Conventions: scara-sym CONVENTIONS.md.
+vector p as the last input). Conventions: scara-sym docs/conventions.md.
 """
 import math  # noqa: F401
 

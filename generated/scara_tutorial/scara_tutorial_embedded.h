@@ -10,7 +10,7 @@
    1e-12 relative to the largest entry of each output, on the states of scara_tutorial_test_vectors.h).
    Example: cc -std=c99 -O2 scara_tutorial_example.c scara_tutorial_embedded.c -lm -o example && ./example
 
-   Conventions (scara-sym CONVENTIONS.md): SI units (m, rad, kg, s, N, N m), angles in rad.
+   Conventions (scara-sym docs/conventions.md): SI units (m, rad, kg, s, N, N m), angles in rad.
    Every array is flat and column-major (CasADi's order): entry (r, c) of an R x C matrix is
    X[r + R*c]; a 4x4 pose T holds its position in T[12], T[13], T[14].
 
