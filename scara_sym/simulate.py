@@ -62,6 +62,8 @@ __all__ = ["simulate", "SimResult", "LimitEvent", "ClosedLoop", "closed_loop", "
 METHODS = ("tutorial", "euler", "rk4", "cvodes", "idas")
 FIXED_STEP = ("tutorial", "euler", "rk4")
 JOINT_LIMITS = ("report", "stop", "ignore")
+# steps per mapaccum evaluation of a ClosedLoop (module docstring: memory)
+CHUNK_STEPS = 5000
 
 
 class SimulationError(ScaraSymError):
@@ -251,11 +253,17 @@ def plant_step(robot, dt: float, method: str = "rk4", joint_limits: str = "repor
 
 
 class ClosedLoop:
-    """The closed loop of one controller and one plant over N steps, as one CasADi Function
-    `function`: (x0 (2n), z0 (nz), t (1, N+1), w (nw, N+1)) -> (x (2n, N+1), tau (n, N+1),
-    qdd (n, N+1), v (n, N+1), z (nz, N+1)), the step Function mapaccum'd over N steps plus the
-    controller's evaluation at the last sample. Build it with `closed_loop`; `run(q0, qd0)`
-    evaluates it once through numpy buffers; `compile()` swaps in C code (fixed-step methods)."""
+    """The closed loop of one controller and one plant over N steps. `function` is one CasADi
+    Function (x0 (2n), z0 (nz), t (1, L+1), w (nw, L+1)) -> (x (2n, L+1), tau (n, L+1),
+    qdd (n, L+1), v (n, L+1), z (nz, L+1)) over a chunk of L = min(N, CHUNK_STEPS) steps: the
+    step Function mapaccum'd over L steps plus the controller's evaluation at the chunk's last
+    sample. A run of N <= CHUNK_STEPS steps is one call of it; a longer one evaluates it chunk
+    after chunk, carrying the state (x, z) from each chunk's last sample to the next chunk's first
+    (a last, shorter chunk has its own Function), straight into the result arrays: the same
+    samples as one N-step call, bit for bit, at a memory cost that does not grow with N beyond
+    the arrays themselves (CasADi's mapaccum is an MX graph of about 2.8 kB a step: one call over
+    1e6 steps took 5.4 GB and 40 s to build). Build it with `closed_loop`; `run(q0, qd0)`
+    evaluates it through numpy buffers; `compile()` swaps in C code (fixed-step methods)."""
 
     def __init__(self, robot, law: control.Law, plant: ca.Function, t: np.ndarray, method: str,
                  joint_limits: str, description: str):
@@ -265,12 +273,20 @@ class ClosedLoop:
         self.nz = law.nz
         # one dummy input row where the controller has none: every mapaccum input is non-empty
         self.w = law.w if law.nw > 0 else np.zeros((t.shape[0], 1))
-        self.function = self._build()
+        self.L = min(self.N, CHUNK_STEPS)
+        self.function = self._build(self.L)
+        tail = self.N % self.L
+        self.tail_function = self._build(tail) if tail else None
         self.engine = "casadi mapaccum, interpreted (SX virtual machine)"
-        self._evaluate = self.function
+        self._evaluate, self._evaluate_tail = self.function, self.tail_function
 
-    def _build(self) -> ca.Function:
-        n, nz, N, law, plant = self.n, self.nz, self.N, self.law, self.plant
+    @property
+    def chunks(self) -> int:
+        """How many calls a run takes: ceil(N / L)."""
+        return -(-self.N // self.L)
+
+    def _build(self, N: int) -> ca.Function:
+        n, nz, law, plant = self.n, self.nz, self.law, self.plant
         nw = self.w.shape[1]
         sym = ca.SX if plant.is_a("SXFunction") else ca.MX
         xz, tk, wk = sym.sym("xz", 2 * n + nz), sym.sym("t"), sym.sym("w", nw)
@@ -292,13 +308,14 @@ class ClosedLoop:
         v0 = X0[:n] - ca.fmin(ca.fmax(X0[:n], lo), hi)
         outs = [ca.horzcat(X0, XZ[:2 * n, :]), ca.horzcat(TAU, tauN), ca.horzcat(QDD, qddN), ca.horzcat(v0, V),
                 ca.horzcat(Z0, XZ[2 * n:, :])]
-        return ca.Function("closed_loop", [X0, Z0, T, W], [ca.densify(o) for o in outs], ["x0", "z0", "t", "w"],
-                           ["x", "tau", "qdd", "v", "z"])
+        return ca.Function("closed_loop" if N == self.L else "closed_loop_tail", [X0, Z0, T, W],
+                           [ca.densify(o) for o in outs], ["x0", "z0", "t", "w"], ["x", "tau", "qdd", "v", "z"])
 
     def compile(self, strict: bool = True) -> bool:
-        """Evaluate through C code of `function` (scara_sym.compiled's compiler and cache; built once
-        per distinct loop, about 0.2-1 s). Fixed-step methods only (SUNDIALS is not code-generated).
-        True when compiled; strict=False returns False instead of raising CompileError."""
+        """Evaluate through C code of `function` (and of the last chunk's, if any) (scara_sym.compiled's
+        compiler and cache; built once per distinct loop, about 0.2-1 s each). Fixed-step methods only
+        (SUNDIALS is not code-generated). True when compiled; strict=False returns False instead of
+        raising CompileError."""
         from . import compiled as cmod
 
         if self.method not in FIXED_STEP:
@@ -309,36 +326,57 @@ class ClosedLoop:
         try:
             compiler = cmod.find_compiler()
             single, _ = cmod.build(self.function, compiler, cmod.cache_folder(), chunks=(1,))
+            tail = None
+            if self.tail_function is not None:
+                tail, _ = cmod.build(self.tail_function, compiler, cmod.cache_folder(), chunks=(1,))
         except cmod.CompileError:
             if strict:
                 raise
             return False
-        self._evaluate = single
+        self._evaluate, self._evaluate_tail = single, tail
         self.engine = f"casadi mapaccum, compiled ({compiler.label})"
         return True
 
     def run(self, q0, qd0, z0=None):
-        """Evaluate the loop once from (q0, qd0): (x (N+1, 2n), tau, qdd, v (N+1, n), z (N+1, nz))."""
-        n, N = self.n, self.N
+        """Evaluate the loop from (q0, qd0): (x (N+1, 2n), tau, qdd, v (N+1, n), z (N+1, nz))."""
+        n, N, L = self.n, self.N, self.L
         x0 = np.concatenate([control._state_vector(q0, n, "q0", "ClosedLoop.run"),
                              control._state_vector(qd0, n, "qd0", "ClosedLoop.run")])
         z0 = np.asarray(self.law.z0(x0[:n], x0[n:]) if z0 is None else z0, dtype=float).reshape(-1)
         if z0.shape != (self.nz,):
             raise InputError(f"simulate: the controller's start state must have {self.nz} entries, got {z0.shape}")
-        # CasADi is column-major: its (r, N+1) matrices are numpy's (N+1, r) arrays in C order
-        ins = [x0, z0, np.ascontiguousarray(self.t, dtype=float), np.ascontiguousarray(self.w, dtype=float)]
+        # CasADi is column-major: its (r, N+1) matrices are numpy's (N+1, r) arrays in C order, and
+        # a chunk's samples [s, s + L] are the contiguous rows s..s+L of each array
+        t_all = np.ascontiguousarray(self.t, dtype=float)
+        w_all = np.ascontiguousarray(self.w, dtype=float)
         outs = [np.empty((N + 1, r)) for r in (2 * n, n, n, n, self.nz)]
-        buf, trig = self._evaluate.buffer()
-        for i, a in enumerate(ins):
-            buf.set_arg(i, memoryview(a.reshape(-1)))
-        for j, o in enumerate(outs):
-            buf.set_res(j, memoryview(o.reshape(-1)))
-        try:
-            trig()
-        except RuntimeError as e:
-            raise SimulationError(f"simulate: the {self.method} integration failed "
-                                  f"({str(e).strip().splitlines()[-1][:300]}); try a smaller dt, looser "
-                                  f"tolerances or a larger max_num_steps in integrator_options") from None
+        X, V, Z = outs[0], outs[3], outs[4]
+        x_in, z_in = x0.copy(), z0.copy()
+        buffers = {}
+        for s in range(0, N, L):
+            steps = min(L, N - s)
+            f = self._evaluate if steps == L else self._evaluate_tail
+            if steps not in buffers:
+                buffers[steps] = f.buffer()
+            buf, trig = buffers[steps]
+            ins = [x_in, z_in, t_all[s:s + steps + 1], w_all[s:s + steps + 1]]
+            for i, a in enumerate(ins):
+                buf.set_arg(i, memoryview(a.reshape(-1)))
+            for j, o in enumerate(outs):
+                buf.set_res(j, memoryview(o[s:s + steps + 1].reshape(-1)))
+            # the chunk's first sample is the previous chunk's last: its own v (the excursion the step
+            # made, before a hard stop put the joint back) is the one to keep, not the v of the clamped state
+            v_keep = V[s].copy()
+            try:
+                trig()
+            except RuntimeError as e:
+                where = "" if N == steps else f" in the steps {s} to {s + steps} (t = {t_all[s]:g} to {t_all[s + steps]:g} s)"
+                raise SimulationError(f"simulate: the {self.method} integration failed{where} "
+                                      f"({str(e).strip().splitlines()[-1][:300]}); try a smaller dt, looser "
+                                      f"tolerances or a larger max_num_steps in integrator_options") from None
+            if s > 0:
+                V[s] = v_keep
+            x_in, z_in = X[s + steps].copy(), Z[s + steps].copy()
         return tuple(outs)
 
 
