@@ -35,6 +35,24 @@ Python callable controller(t, q, qd) -> tau is accepted too, through a slower pa
 loop that calls it and one plant step (the same CasADi plant Function) per sample, about 10-30 us
 a step.
 
+Memory: a run holds its N + 1 samples (the times, the controller's input rows, the results) and
+no more: the loop is evaluated in chunks of CHUNK_STEPS steps carrying the state (a single
+mapaccum over N steps is an MX graph of about 2.8 kB a step). Before anything of the run's size
+is allocated, memory_needed(N, n, nw, nz) estimates the peak (about 300-700 B a sample for the
+SCARA) and simulate refuses (InputError) a run that needs more than max_memory (default: half
+the physical memory, or 90 % of the memory available now if less), saying how many steps, how
+many bytes and what to do.
+
+Stability: the fixed-step schemes hold the torque over each step, so at a step beyond the
+closed loop's time scale they grow where the continuous loop decays (rk4 at dt = 1000 s on the
+tutorial's PD: q1 = -7e14 rad after one step). step_stability linearises the loop at the start
+(A = d[qd; qdd]/dx and d tau/dx of the controller inside its wrappers), takes the scheme's own
+linear map over a step (a Discrete controller's period) and, when its spectral radius exceeds
+the continuous loop's growth, simulate warns (SimulationWarning) with dt, the largest stable dt
+and the fastest eigenvalue. After the run a state BLOWUP_FACTOR (1e6) joint ranges (at least
+1e6 rad or m) beyond the limits, or moving 1e6 ranges a second, or not finite, is a
+SimulationError naming the first such sample and joint, with that hint.
+
 Joint limits (robot.qlim): "report" (default) lists each excursion outside [lo, hi] as a
 LimitEvent (first sample outside, deepest point, return) and warns (JointLimitWarning);
 "stop" makes the limits hard stops: after each step a position beyond a limit is put back on
