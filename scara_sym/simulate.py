@@ -397,7 +397,8 @@ class ClosedLoop:
             try:
                 trig()
             except RuntimeError as e:
-                where = "" if N == steps else f" in the steps {s} to {s + steps} (t = {t_all[s]:g} to {t_all[s + steps]:g} s)"
+                where = "" if N == steps else \
+                    f" in the steps {s} to {s + steps} (t = {t_all[s]:g} to {t_all[s + steps]:g} s)"
                 raise SimulationError(f"simulate: the {self.method} integration failed{where} "
                                       f"({str(e).strip().splitlines()[-1][:300]}); try a smaller dt, looser "
                                       f"tolerances or a larger max_num_steps in integrator_options") from None
