@@ -288,7 +288,9 @@ def test_bad_arguments_raise_input_errors(robot, pd, kwargs, match):
 
 def test_a_diverging_simulation_raises_and_names_the_sample(robot):
     stiff = control.PD(1e7, 0.0, [0.1, 0, 0.1, 0])  # far beyond explicit Euler's stability at dt = 0.01
-    with pytest.raises(SimulationError, match=r"diverged.*sample \d+"):
+    from scara_sym.simulate import SimulationWarning
+
+    with pytest.warns(SimulationWarning, match="stab"), pytest.raises(SimulationError, match=r"diverged.*sample \d+"):
         _quiet(simulate, robot, stiff, np.zeros(4), np.zeros(4), 5.0, 0.01, method="euler")
 
 
