@@ -2,7 +2,7 @@
 
 The model (`RobotSpec`) is what every later stage reads: the derivation, the generated code and
 the runtime. Reading a file parses TOML data only (``tomllib``); nothing in it is evaluated.
-This module imports neither sympy nor casadi, so the runtime can use it cheaply.
+This module imports neither sympy nor casadi (numpy only), so the runtime can use it cheaply.
 
 Conventions (see CONVENTIONS.md): SI units; D-H rows in the file's convention (``modified``:
 the row of joint i carries alpha_{i-1}, a_{i-1}, d_i, theta_i; ``standard``: alpha_i, a_i, d_i,
@@ -11,15 +11,20 @@ centre of mass in the link frame, ordered [Ixx, Iyy, Izz, Ixy, Iyz, Ixz].
 """
 from __future__ import annotations
 
+import difflib
 import hashlib
 import keyword
 import math
+import re
 import tomllib
+import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
-from scara_sym.errors import RobotFileError
+import numpy as np
+
+from scara_sym.errors import RobotFileError, RobotFileWarning
 
 IDENTITY4 = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
@@ -118,28 +123,33 @@ class RobotSpec:
         names = [f"{p}_{i + 1}" for i in range(self.n) for p in LINK_PARAMS]
         return tuple(names + list(GLOBAL_PARAMS))
 
-    def with_params(self, p) -> "RobotSpec":
+    def with_params(self, p, context: str = "with_params") -> "RobotSpec":
         """The same robot with the dynamic parameters of vector p (LINK_PARAMS blocks, then gravity),
-        validated as a file's would be (mass > 0, inertia physical, G != 0)."""
+        validated by the rules the file reader applies (PARAM_RULES, check_inertia); a failure raises
+        RobotFileError naming `context`, the parameter (e.g. "Jm_1"), its value and the rule."""
         p = [float(x) for x in p]
         k = len(LINK_PARAMS)
         if len(p) != k * self.n + len(GLOBAL_PARAMS):
-            raise RobotFileError(f"{self.source}: a parameter vector of {k * self.n + len(GLOBAL_PARAMS)} numbers "
-                                 f"is expected, got {len(p)}")
-        rd = _Reader(self.source)
+            raise RobotFileError(f"{context}: a parameter vector of {k * self.n + len(GLOBAL_PARAMS)} numbers "
+                                 f"({k} per joint for {self.n} joints, then {', '.join(GLOBAL_PARAMS)}) is expected, "
+                                 f"got {len(p)}")
+        names = self.param_names()
+        for idx, (name, v) in enumerate(zip(names, p)):
+            base = LINK_PARAMS[idx % k] if idx < k * self.n else name
+            i = idx // k
+            what = PARAM_RULES[base][0].format(i=f"{i + 1} ({self.joints[i].name})" if idx < k * self.n else "")
+            problem = "is not a finite number" if not math.isfinite(v) else param_problem(base, v)
+            if problem:
+                raise RobotFileError(f"{context}: {name} = {v:.10g} {problem} ({what})")
         joints = []
         for i, j in enumerate(self.joints):
             b = dict(zip(LINK_PARAMS, p[i * k:(i + 1) * k]))
-            where = f"joint {i + 1} ({j.name})"
-            bad = [name for name, v in b.items() if not math.isfinite(v)]
-            if bad:
-                raise rd.fail(where, f"parameter {bad[0]} is not finite ({b[bad[0]]})")
-            if not b["m"] > 0:
-                raise rd.fail(f"{where}.mass", f"must be > 0 kg, got {b['m']:g}")
             inertia = (b["Ixx"], b["Iyy"], b["Izz"], b["Ixy"], b["Iyz"], b["Ixz"])
-            _check_inertia(rd, f"{where}.inertia", inertia)
-            if b["G"] == 0:
-                raise rd.fail(f"{where}.motor.G", "the gear ratio must not be zero")
+            problem = inertia_problem(inertia)
+            if problem:
+                labels = ", ".join(f"{x}_{i + 1}" for x in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"))
+                raise RobotFileError(f"{context}: the inertia of link {i + 1} ({j.name}), [{labels}] = "
+                                     f"{list(inertia)}, {problem}")
             motor = replace(j.motor, Jm=b["Jm"], G=b["G"], B=b["B"], Tc=(b["Tc_pos"], b["Tc_neg"]))
             joints.append(replace(j, mass=b["m"], com=(b["rx"], b["ry"], b["rz"]), inertia=inertia, motor=motor))
         gravity = tuple(p[k * self.n:])
@@ -152,6 +162,154 @@ class RobotSpec:
 
 
 # ---------------------------------------------------------------------------------------------
+# the rules: one set, applied by the file reader (parse_robot) and by RobotSpec.with_params (so by
+# Robot.with_params and Robot.with_payload too)
+
+#: Bounds on magnitudes (SI units), far beyond any real serial robot and small enough that the
+#: derivation's products (m a^2, G^2 Jm, m g a, their sums over the chain) stay many orders of
+#: magnitude inside the float64 range (1e308): a value beyond them is a typo or a unit mistake.
+LENGTH_MAX = 1e3  # m: a, d, a prismatic joint's offset and qlim, com, base and tool translations
+ANGLE_MAX = 1e4  # rad: alpha, theta, a revolute joint's offset and qlim (beyond 2 pi already warns)
+MASS_MAX = 1e6  # kg
+INERTIA_MAX = 1e6  # kg m^2: each entry of a link's inertia tensor, and the rotor inertia Jm
+GEAR_MIN = 1e-6  # |G| >= GEAR_MIN (and G != 0)
+GEAR_MAX = 1e6  # |G| <= GEAR_MAX
+VISCOUS_MAX = 1e6  # N m s/rad: B
+TORQUE_MAX = 1e6  # N m: Coulomb friction Tc, peak_torque
+SPEED_MAX = 1e6  # rad/s: max_speed
+GRAVITY_MAX = 1e3  # m/s^2, each component of gravity (about 100 g)
+#: relative tolerance of the triangle inequality of the principal moments (I3 <= (I1 + I2) (1 + rtol))
+TRIANGLE_RTOL = 1e-9
+#: an angle beyond this (2 pi, with room for round-off) is probably in degrees: a RobotFileWarning
+ANGLE_WARN = 2 * math.pi * (1 + 1e-9)
+
+Rule = Callable[[float], "str | None"]
+
+
+def _e(x: float) -> str:
+    """1e6 -> '1e6', 1e-6 -> '1e-6'."""
+    return f"{x:.0e}".replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
+
+
+def _at_most(bound: float, unit: str) -> Rule:
+    def rule(v: float) -> str | None:
+        return None if abs(v) <= bound else f"must be at most {_e(bound)} {unit} in magnitude"
+    return rule
+
+
+def _non_negative(bound: float, unit: str) -> Rule:
+    def rule(v: float) -> str | None:
+        return "must be >= 0" if v < 0 else _at_most(bound, unit)(v)
+    return rule
+
+
+def _positive(bound: float, unit: str) -> Rule:
+    def rule(v: float) -> str | None:
+        return f"must be > 0 {unit}" if not v > 0 else _at_most(bound, unit)(v)
+    return rule
+
+
+def _gear(v: float) -> str | None:
+    if v == 0:
+        return "the gear ratio must not be zero (use 1 for a direct drive)"
+    if abs(v) < GEAR_MIN:
+        return f"the gear ratio must be at least {_e(GEAR_MIN)} in magnitude"
+    return None if abs(v) <= GEAR_MAX else f"the gear ratio must be at most {_e(GEAR_MAX)} in magnitude"
+
+
+_TC_SIGNS = "(Tc = [Tc_pos >= 0, Tc_neg <= 0]: the friction torque for positive and negative velocity, the toolbox's signs)"
+
+
+def _tc_pos(v: float) -> str | None:
+    return f"must be >= 0 {_TC_SIGNS}" if v < 0 else _at_most(TORQUE_MAX, "N m")(v)
+
+
+def _tc_neg(v: float) -> str | None:
+    return f"must be <= 0 {_TC_SIGNS}" if v > 0 else _at_most(TORQUE_MAX, "N m")(v)
+
+
+_length = _at_most(LENGTH_MAX, "m")
+_angle = _at_most(ANGLE_MAX, "rad")
+_inertia_entry = _at_most(INERTIA_MAX, "kg m^2")
+_gravity = _at_most(GRAVITY_MAX, "m/s^2")
+
+#: parameter-vector name (LINK_PARAMS, GLOBAL_PARAMS) -> (what it is, for messages; its rule: the
+#: value -> None when allowed, else what is wrong). The file reader checks the same fields with them.
+PARAM_RULES: dict[str, tuple[str, Rule]] = {
+    "m": ("mass of link {i}", _positive(MASS_MAX, "kg")),
+    "rx": ("centre of mass x of link {i}", _length),
+    "ry": ("centre of mass y of link {i}", _length),
+    "rz": ("centre of mass z of link {i}", _length),
+    **{x: (f"inertia {x} of link {{i}}", _inertia_entry) for x in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")},
+    "Jm": ("rotor inertia of joint {i}", _non_negative(INERTIA_MAX, "kg m^2")),
+    "G": ("gear ratio of joint {i}", _gear),
+    "B": ("viscous friction of joint {i}", _non_negative(VISCOUS_MAX, "N m s/rad")),
+    "Tc_pos": ("Coulomb friction for positive velocity of joint {i}", _tc_pos),
+    "Tc_neg": ("Coulomb friction for negative velocity of joint {i}", _tc_neg),
+    "gx": ("gravity x", _gravity),
+    "gy": ("gravity y", _gravity),
+    "gz": ("gravity z", _gravity),
+}
+assert set(PARAM_RULES) == set(LINK_PARAMS) | set(GLOBAL_PARAMS)
+
+
+def param_problem(name: str, value: float) -> str | None:
+    """What is wrong with `value` for the parameter `name` (a LINK_PARAMS or GLOBAL_PARAMS name), or None."""
+    return PARAM_RULES[name][1](value)
+
+
+def _moments(values) -> str:
+    return "[" + ", ".join(f"{x:.6g}" for x in values) + "]"
+
+
+def inertia_problem(inertia, point_mass_ok: bool = False) -> str | None:
+    """Why the inertia tensor [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] (about the centre of mass) is one no rigid
+    body has, or None. The rules: positive definite (positive semi-definite when `point_mass_ok`: a point
+    mass has zero inertia), and its principal moments I1 <= I2 <= I3 (the eigenvalues) satisfy the
+    triangle inequality I3 <= I1 + I2 (relative tolerance TRIANGLE_RTOL), as for every rigid body
+    (I1 + I2 - I3 = 2 * integral of the squared distance along the third principal axis >= 0)."""
+    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (float(x) for x in inertia)
+    T = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+    if not np.all(np.isfinite(T)):
+        return "has entries that are not finite"
+    scale = float(np.abs(T).max())
+    S = T / scale if scale > 0 else T  # entries of magnitude <= 1: neither the minors nor eigvalsh under/overflow
+    moments = np.linalg.eigvalsh(S) * scale
+    if point_mass_ok:
+        if moments[0] < -1e-12 * scale:
+            return (f"is not positive semi-definite (not positive definite, and not zero as a point mass's): its "
+                    f"smallest principal moment is {moments[0]:.6g} kg m^2 (principal moments {_moments(moments)})")
+    else:
+        minors = (S[0, 0], S[0, 0] * S[1, 1] - S[0, 1] ** 2, float(np.linalg.det(S)))
+        for k, m in enumerate(minors, start=1):
+            if not m > 0:
+                return (f"is not positive definite: its leading {k}x{k} minor is {m * scale ** k:.6g} (must be > 0); "
+                        f"its principal moments are {_moments(moments)} kg m^2; the order is [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]")
+    if Ixy == Iyz == Ixz == 0.0:
+        # diagonal: the principal axes are the frame's, so the rule can name them
+        diag, names = (Ixx, Iyy, Izz), ("Ixx", "Iyy", "Izz")
+        r = max(range(3), key=lambda i: diag[i])
+        p, q = (r + 1) % 3, (r + 2) % 3
+        if diag[r] > (diag[p] + diag[q]) * (1 + TRIANGLE_RTOL):
+            return (f"breaks the triangle inequality {names[p]} + {names[q]} >= {names[r]}: {diag[p]:g} + {diag[q]:g} = "
+                    f"{diag[p] + diag[q]:g} < {diag[r]:g} (short by {diag[r] - diag[p] - diag[q]:.3g} kg m^2); no rigid "
+                    f"body has such principal moments")
+        return None
+    I1, I2, I3 = (float(x) for x in moments)
+    if I3 > (I1 + I2) * (1 + TRIANGLE_RTOL):
+        return (f"has principal moments (eigenvalues) {_moments(moments)} kg m^2 that break the triangle inequality "
+                f"I1 + I2 >= I3: {I1:.6g} + {I2:.6g} = {I1 + I2:.6g} < {I3:.6g}, the largest principal moment exceeds the "
+                f"sum of the other two by {I3 - I1 - I2:.3g} kg m^2; no rigid body has such an inertia")
+    return None
+
+
+def check_inertia(rd: "_Reader", where: str, inertia: tuple[float, ...]) -> None:
+    problem = inertia_problem(inertia)
+    if problem:
+        raise rd.fail(where, f"inertia {list(inertia)} {problem}")
+
+
+# ---------------------------------------------------------------------------------------------
 # reading and validation
 
 _TOP_KEYS = {"name", "description", "convention", "gravity", "base", "tool", "joint"}
@@ -160,6 +318,15 @@ _MOTOR_KEYS = {"Jm", "G", "B", "Tc", "peak_torque", "max_speed", "note"}
 _JOINT_REQUIRED = {"type": "'revolute' or 'prismatic'", "alpha": "a number", "a": "a number",
                    "qlim": "a list of 2 numbers [lower, upper]", "mass": "a number > 0",
                    "com": "a list of 3 numbers", "inertia": "a list of 6 numbers [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]"}
+#: level -> (key -> where it belongs instead), for keys written at the wrong level
+_ELSEWHERE = {
+    "top": {**{k: "a joint field: it belongs after a [[joint]] header" for k in _JOINT_KEYS - _TOP_KEYS},
+            **{k: "a motor field: it belongs in a joint's motor table" for k in _MOTOR_KEYS}},
+    "joint": {**{k: "a top-level field: TOML puts every key after a [[joint]] header into that joint, so write "
+                    "it above the first [[joint]]" for k in _TOP_KEYS - _JOINT_KEYS - {"joint"}},
+              **{k: "a motor field: write it in the joint's motor table, motor = { ... }" for k in _MOTOR_KEYS}},
+    "motor": {k: "a joint field, not a motor field" for k in _JOINT_KEYS - _MOTOR_KEYS},
+}
 
 
 def _finite(x: int | float) -> bool:
@@ -169,20 +336,49 @@ def _finite(x: int | float) -> bool:
         return False
 
 
+def _key_hint(key: str, allowed: set[str], level: str) -> str:
+    """' (did you mean 'inertia'?)' for a typo, ' (a joint field: ...)' for a key at the wrong level, else ''."""
+    if key in _ELSEWHERE[level]:
+        return f" ({_ELSEWHERE[level][key]})"
+    lower = {a.lower(): a for a in allowed}
+    if key.lower() in lower:
+        return f" (did you mean {lower[key.lower()]!r}? keys are case-sensitive)"
+    close = difflib.get_close_matches(key.lower(), list(lower), n=1)
+    return f" (did you mean {lower[close[0]]!r}?)" if close else ""
+
+
 class _Reader:
     """Checks one value at a time and raises RobotFileError naming file, place, field and value."""
 
     def __init__(self, source: str):
         self.source = source
+        self.warnings: list[str] = []
 
     def fail(self, where: str, msg: str) -> RobotFileError:
         return RobotFileError(f"{self.source}: {where}: {msg}")
 
-    def keys(self, table: dict, allowed: set[str], where: str) -> None:
+    def keys(self, table: dict, allowed: set[str], where: str, level: str) -> None:
         unknown = sorted(set(table) - allowed)
         if unknown:
-            raise self.fail(where, f"unknown key{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}; "
+            named = ", ".join(repr(k) + _key_hint(k, allowed, level) for k in unknown)
+            raise self.fail(where, f"unknown key{'s' if len(unknown) > 1 else ''} {named}; "
                                    f"allowed: {', '.join(sorted(allowed))}")
+
+    def check(self, where: str, rule: Rule, v: float, whole: list | None = None) -> float:
+        """Apply a rule to a value read from the file (`whole`: the list it is an element of, for context)."""
+        problem = rule(v)
+        if problem:
+            raise self.fail(where, f"{problem}, got {v:.10g}" + (f" in {whole}" if whole is not None else ""))
+        return v
+
+    def angle(self, where: str, v: float, multi_turn: bool = False) -> float:
+        """A hard bound (ANGLE_MAX) and, beyond 2 pi, a RobotFileWarning: probably degrees."""
+        self.check(where, _angle, v)
+        if abs(v) > ANGLE_WARN:
+            extra = "; a multi-turn joint may need it: then ignore this warning" if multi_turn else ""
+            self.warnings.append(f"{self.source}: {where} = {v:g}: angles in a robot file are in radians and "
+                                 f"|{v:g}| > 2 pi; did you mean radians({v:g}) = {math.radians(v):.6g}?{extra}")
+        return v
 
     def number(self, table: dict, key: str, where: str, default: Any = None) -> float:
         if key not in table:
@@ -237,6 +433,8 @@ class _Reader:
         rows = tuple(self.vector({f"{key}[{i}]": r}, f"{key}[{i}]", "top level", 4) for i, r in enumerate(v))
         if rows[3] != (0.0, 0.0, 0.0, 1.0):
             raise self.fail(f"{key}[3]", f"the last row of a homogeneous matrix must be [0, 0, 0, 1], got {list(rows[3])}")
+        for i in range(3):
+            self.check(f"{key}[{i}][3]", _length, rows[i][3])  # the translation
         R = [r[:3] for r in rows[:3]]
         worst = 0.0
         for i in range(3):
@@ -252,47 +450,77 @@ class _Reader:
         return rows
 
 
-def _check_inertia(rd: _Reader, where: str, inertia: tuple[float, ...]) -> None:
-    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = inertia
-    # triangle inequalities of the principal moments hold for any rigid body about its centre of mass
-    for (p, q, r), (np_, nq, nr) in (((Ixx, Iyy, Izz), ("Ixx", "Iyy", "Izz")),
-                                      ((Iyy, Izz, Ixx), ("Iyy", "Izz", "Ixx")),
-                                      ((Izz, Ixx, Iyy), ("Izz", "Ixx", "Iyy"))):
-        if p + q < r - 1e-12 * max(1.0, abs(r)):
-            raise rd.fail(where, f"inertia {list(inertia)} breaks the triangle inequality "
-                                 f"{np_} + {nq} >= {nr}: {p:g} + {q:g} = {p + q:g} < {r:g} (short by {r - p - q:.3g} kg m^2)")
-    # positive definiteness by leading principal minors (Sylvester)
-    m1 = Ixx
-    m2 = Ixx * Iyy - Ixy * Ixy
-    m3 = (Ixx * (Iyy * Izz - Iyz * Iyz) - Ixy * (Ixy * Izz - Iyz * Ixz) + Ixz * (Ixy * Iyz - Iyy * Ixz))
-    for k, m in ((1, m1), (2, m2), (3, m3)):
-        if not m > 0:
-            raise rd.fail(where, f"inertia {list(inertia)} is not positive definite: its leading {k}x{k} minor is {m:.6g} "
-                                 f"(must be > 0); the order is [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]")
+_USE_ARRAY = "use [[joint]] (an array of tables, double brackets) for each joint"
+
+
+def _single_joint_headers(text: str) -> list[int]:
+    """Line numbers of `[joint]` headers (a single table, where `[[joint]]` was meant)."""
+    return [n for n, line in enumerate(text.splitlines(), start=1) if re.match(r"\s*\[\s*joint\s*\]", line)]
+
+
+def _toml_error(source: str, text: str, e: Exception) -> RobotFileError:
+    """TOML's error, led by what the robot-file author most likely did where tomllib's words do not say it."""
+    msg = str(e)
+    lines = text.splitlines()
+    at = re.search(r"at line (\d+)", msg)
+    line = lines[int(at.group(1)) - 1] if at and 0 < int(at.group(1)) <= len(lines) else ""
+    single = _single_joint_headers(text)
+    key = re.match(r"\s*([A-Za-z0-9_-]+)\s*=", line)
+    if single and ("('joint',)" in msg or "Cannot overwrite a value" in msg or "joint" in line):
+        hint = (f"line{'s' if len(single) > 1 else ''} {', '.join(map(str, single))}: [joint] declares a single "
+                f"table, not one joint of a list: {_USE_ARRAY}")
+    elif "('joint', 'motor') twice" in msg:
+        hint = ("a joint's motor is given twice (an inline motor = {...} and a [joint.motor] table, or two "
+                "[joint.motor] tables after one [[joint]]): give each joint one motor table")
+    elif "Cannot overwrite a value" in msg and key:
+        hint = f"the key {key.group(1)!r} is given twice in one table, or is both a value and a table"
+    elif re.match(r"\s*\[\[?\s*joint\b", line) and "Cannot overwrite a value" in msg:
+        hint = "a [joint.motor] table belongs after its joint's [[joint]] header, and 'joint' must not be a value"
+    else:
+        return RobotFileError(f"{source}: not a valid TOML file: {msg}")
+    return RobotFileError(f"{source}: not a valid TOML file: {hint} (TOML says: {msg})")
 
 
 def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
-    """Read and validate a robot file's text. Raises RobotFileError on any problem."""
+    """Read and validate a robot file's text. Raises RobotFileError on any problem.
+
+    Besides types and required fields, the rules (shared with RobotSpec.with_params): mass > 0;
+    inertia positive definite with principal moments obeying the triangle inequality; G != 0;
+    Jm, B >= 0; Tc = [>= 0, <= 0]; peak_torque, max_speed > 0; qlim lower < upper; magnitudes
+    within LENGTH_MAX (1e3 m), ANGLE_MAX (1e4 rad), MASS_MAX (1e6 kg), INERTIA_MAX (1e6 kg m^2),
+    GEAR_MIN..GEAR_MAX (1e-6..1e6), VISCOUS_MAX, TORQUE_MAX, SPEED_MAX (1e6), GRAVITY_MAX (1e3 m/s^2).
+    An angle (alpha, theta, a revolute offset or qlim) beyond 2 pi gives a RobotFileWarning
+    (probably degrees); it is warned about only when the whole file is valid.
+    """
     rd = _Reader(source)
     raw = text.encode() if isinstance(text, str) else bytes(text)
     try:
-        doc = tomllib.loads(raw.decode("utf-8"))
+        decoded = raw.decode("utf-8")
     except UnicodeDecodeError as e:
         raise RobotFileError(f"{source}: not UTF-8 text ({e})") from None
+    try:
+        doc = tomllib.loads(decoded)
     except (ValueError, RecursionError) as e:  # TOMLDecodeError; ValueError for > 4300-digit integers
-        raise RobotFileError(f"{source}: not a valid TOML file: {e}") from None
-    rd.keys(doc, _TOP_KEYS, "top level")
+        raise _toml_error(source, decoded, e) from None
+    rd.keys(doc, _TOP_KEYS, "top level", "top")
     name = rd.string(doc, "name", "top level")
     if not name.isidentifier() or keyword.iskeyword(name):
         raise rd.fail("name", f"{name!r} must be a Python identifier (letters, digits, underscore) and not a keyword: "
                                  f"it names the generated module")
     convention = rd.string(doc, "convention", "top level", default="modified", choices=("modified", "standard"))
     gravity = rd.vector(doc, "gravity", "top level", 3, default=(0.0, 0.0, -9.81))
+    for k, g in enumerate(gravity):
+        rd.check(f"top level.gravity[{k}]", _gravity, g, list(gravity))
     base = rd.transform(doc, "base")
     tool = rd.transform(doc, "tool")
     description = rd.string(doc, "description", "top level", default="")
 
     jts = doc.get("joint")
+    if isinstance(jts, dict):
+        lines = _single_joint_headers(decoded)
+        at = f"line{'s' if len(lines) > 1 else ''} {', '.join(map(str, lines))}: " if lines else ""
+        raise rd.fail("top level", f"{at}'joint' is a single table ([joint] or joint = {{...}}), not a list of "
+                                   f"joints: {_USE_ARRAY}")
     if not isinstance(jts, list) or not jts or not all(isinstance(j, dict) for j in jts):
         raise rd.fail("top level", "expected one or more [[joint]] tables")
     joints = []
@@ -304,63 +532,73 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
         if jname in seen:
             raise rd.fail(f"{where}.name", f"joint names must be unique: {jname!r} is also the name of joint {seen[jname]}")
         seen[jname] = i + 1
-        rd.keys(jt, _JOINT_KEYS, where)
+        rd.keys(jt, _JOINT_KEYS, where, "joint")
         for key, expected in _JOINT_REQUIRED.items():
             if key not in jt:
                 raise rd.fail(where, f"missing field '{key}' ({expected})")
         jtype = rd.string(jt, "type", where, choices=("revolute", "prismatic"))
-        variable = "theta" if jtype == "revolute" else "d"
+        revolute = jtype == "revolute"
+        variable = "theta" if revolute else "d"
         if variable in jt:
             raise rd.fail(f"{where}.{variable}", f"for a {jtype} joint '{variable}' is the joint variable "
                                                  f"({variable}_{i + 1} = q_{i + 1} + offset) and must not be given, "
                                                  f"got {variable} = {jt[variable]!r}; put a constant part in 'offset'")
-        alpha = rd.number(jt, "alpha", where)
-        a = rd.number(jt, "a", where)
-        d = rd.number(jt, "d", where, default=0.0) if jtype == "revolute" else 0.0
-        theta = rd.number(jt, "theta", where, default=0.0) if jtype == "prismatic" else 0.0
+        alpha = rd.angle(f"{where}.alpha", rd.number(jt, "alpha", where))
+        a = rd.check(f"{where}.a", _length, rd.number(jt, "a", where))
+        d = rd.check(f"{where}.d", _length, rd.number(jt, "d", where, default=0.0)) if revolute else 0.0
+        theta = 0.0 if revolute else rd.angle(f"{where}.theta", rd.number(jt, "theta", where, default=0.0))
         offset = rd.number(jt, "offset", where, default=0.0)
+        offset = rd.angle(f"{where}.offset", offset) if revolute else rd.check(f"{where}.offset", _length, offset)
         qlim = rd.vector(jt, "qlim", where, 2)
+        for k, x in enumerate(qlim):
+            if revolute:
+                rd.angle(f"{where}.qlim[{k}]", x, multi_turn=True)
+            else:
+                rd.check(f"{where}.qlim[{k}]", _length, x, list(qlim))
         if not qlim[0] < qlim[1]:
             raise rd.fail(f"{where}.qlim", f"lower limit {qlim[0]:g} must be below upper limit {qlim[1]:g}")
-        mass = rd.number(jt, "mass", where)
-        if not mass > 0:
-            raise rd.fail(f"{where}.mass", f"must be > 0 kg, got {mass:g}")
+        mass = rd.check(f"{where}.mass", PARAM_RULES["m"][1], rd.number(jt, "mass", where))
         com = rd.vector(jt, "com", where, 3)
+        for k, (x, pname) in enumerate(zip(com, ("rx", "ry", "rz"))):
+            rd.check(f"{where}.com[{k}]", PARAM_RULES[pname][1], x, list(com))
         inertia = rd.vector(jt, "inertia", where, 6)
-        _check_inertia(rd, f"{where}.inertia", inertia)
+        for k, (x, pname) in enumerate(zip(inertia, ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"))):
+            rd.check(f"{where}.inertia[{k}]", PARAM_RULES[pname][1], x, list(inertia))
+        check_inertia(rd, f"{where}.inertia", inertia)
         motor = Motor()
         if "motor" in jt:
             mt = jt["motor"]
             mwhere = f"{where}.motor"
+            if isinstance(mt, list):
+                raise rd.fail(mwhere, f"expected one table, got a list of {len(mt)} ([[joint.motor]]?): write "
+                                      f"motor = {{ ... }} or one [joint.motor] table (single brackets) after the joint")
             if not isinstance(mt, dict):
                 raise rd.fail(mwhere, f"expected a table, got {type(mt).__name__} {mt!r}")
-            rd.keys(mt, _MOTOR_KEYS, mwhere)
+            rd.keys(mt, _MOTOR_KEYS, mwhere, "motor")
             if "note" in mt:
                 rd.string(mt, "note", mwhere)
-            Jm = rd.number(mt, "Jm", mwhere, default=0.0)
-            G = rd.number(mt, "G", mwhere, default=1.0)
-            B = rd.number(mt, "B", mwhere, default=0.0)
+            Jm = rd.check(f"{mwhere}.Jm", PARAM_RULES["Jm"][1], rd.number(mt, "Jm", mwhere, default=0.0))
+            G = rd.check(f"{mwhere}.G", PARAM_RULES["G"][1], rd.number(mt, "G", mwhere, default=1.0))
+            B = rd.check(f"{mwhere}.B", PARAM_RULES["B"][1], rd.number(mt, "B", mwhere, default=0.0))
             Tc = rd.vector(mt, "Tc", mwhere, 2, default=(0.0, 0.0))
-            peak = rd.number(mt, "peak_torque", mwhere, default=math.inf) if "peak_torque" in mt else math.inf
-            vmax = rd.number(mt, "max_speed", mwhere, default=math.inf) if "max_speed" in mt else math.inf
-            if G == 0:
-                raise rd.fail(f"{mwhere}.G", f"the gear ratio must not be zero (use 1 for a direct drive), got {G:g}")
-            for key, v in (("Jm", Jm), ("B", B)):
-                if v < 0:
-                    raise rd.fail(f"{mwhere}.{key}", f"must be >= 0, got {v:g}")
-            if Tc[0] < 0 or Tc[1] > 0:
-                raise rd.fail(f"{mwhere}.Tc", f"expected [Tc_pos >= 0, Tc_neg <= 0] (friction torque for positive and "
-                                              f"negative velocity, the toolbox's signs), got {list(Tc)}")
-            for key, v in (("peak_torque", peak), ("max_speed", vmax)):
-                if not v > 0:
-                    raise rd.fail(f"{mwhere}.{key}", f"must be > 0, got {v:g}")
+            for k, pname in enumerate(("Tc_pos", "Tc_neg")):
+                rd.check(f"{mwhere}.Tc[{k}]", PARAM_RULES[pname][1], Tc[k], list(Tc))
+            peak = rd.number(mt, "peak_torque", mwhere) if "peak_torque" in mt else math.inf
+            vmax = rd.number(mt, "max_speed", mwhere) if "max_speed" in mt else math.inf
+            if "peak_torque" in mt:
+                rd.check(f"{mwhere}.peak_torque", _positive(TORQUE_MAX, "N m"), peak)
+            if "max_speed" in mt:
+                rd.check(f"{mwhere}.max_speed", _positive(SPEED_MAX, "rad/s"), vmax)
             motor = Motor(Jm=Jm, G=G, B=B, Tc=(Tc[0], Tc[1]), peak_torque=peak, max_speed=vmax)
         joints.append(Joint(name=jname, type=jtype, alpha=alpha, a=a, d=d, theta=theta, offset=offset,
                             qlim=(qlim[0], qlim[1]), mass=mass, com=(com[0], com[1], com[2]),
                             inertia=inertia, motor=motor))  # type: ignore[arg-type]
-    return RobotSpec(name=name, convention=convention, joints=tuple(joints), gravity=gravity,  # type: ignore[arg-type]
+    spec = RobotSpec(name=name, convention=convention, joints=tuple(joints), gravity=gravity,  # type: ignore[arg-type]
                      base=base, tool=tool, description=description, source=source,
                      text_sha256=hashlib.sha256(raw).hexdigest())
+    for msg in rd.warnings:
+        warnings.warn(msg, RobotFileWarning, stacklevel=2)
+    return spec
 
 
 def read_robot(path: str | Path) -> RobotSpec:

@@ -10,6 +10,10 @@ class RobotFileError(ScaraSymError, ValueError):
     """A robot file that cannot be read or breaks a rule (names the file, joint, field, value)."""
 
 
+class RobotFileWarning(UserWarning):
+    """A robot file that is valid but probably not what its author meant (e.g. an angle in degrees)."""
+
+
 class DerivationError(ScaraSymError):
     """The derivation produced a result that failed its own checks; nothing was written."""
 

@@ -147,29 +147,66 @@ class Robot:
     # -- variants ---------------------------------------------------------------------------------
     def with_params(self, params=None, label: str = "custom parameters", **changes: float) -> "Robot":
         """The same robot with another parameter vector, or with named entries changed
-        (e.g. `m_4=0.8`); no new derivation."""
-        p = np.array(self.params if params is None else params, dtype=float)
+        (e.g. `m_4=0.8`); no new derivation. The values must obey the robot file's rules (mass > 0,
+        inertia physical, G != 0, Jm, B >= 0, Tc signs, magnitudes: RobotSpec.with_params), else
+        RobotFileError naming the parameter; a bad shape or name raises InputError."""
+        import difflib
+
+        size = len(self.param_names)
+        try:
+            p = np.array(self.params if params is None else params, dtype=float)
+        except (TypeError, ValueError) as e:
+            raise InputError(f"with_params: the parameter vector must be {size} numbers ({', '.join(self.param_names[:3])}, "
+                             f"...): {e}") from None
+        if p.shape != (size,):
+            raise InputError(f"with_params: the parameter vector must be {size} numbers ({', '.join(self.param_names[:3])}, "
+                             f"...), got shape {p.shape}")
+        p = p.copy()
         for key, value in changes.items():
             if key not in self.param_names:
-                raise InputError(f"{self.name}: no parameter {key!r}; the names are {', '.join(self.param_names)}")
-            p[self.param_names.index(key)] = value
-        return Robot(self.spec.with_params(p), self.module, self.manifest, self.folder, params=p, label=label,
-                     backend=self._backend)
+                close = difflib.get_close_matches(key, self.param_names, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise InputError(f"{self.name}: no parameter {key!r}{hint}; the names are {', '.join(self.param_names)}")
+            try:
+                p[self.param_names.index(key)] = float(value)
+            except (TypeError, ValueError):
+                raise InputError(f"with_params: {key} = {value!r} is not a number") from None
+        return Robot(self.spec.with_params(p, context="with_params"), self.module, self.manifest, self.folder, params=p,
+                     label=label, backend=self._backend)
 
     def with_payload(self, mass: float, com=(0.0, 0.0, 0.0), inertia=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)) -> "Robot":
         """The robot carrying a rigid payload at the tool, merged into the last link (no new derivation).
 
         mass [kg]; com: its centre of mass in the tool frame [m]; inertia: [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]
-        about that centre of mass, tool-frame axes [kg m^2]. The last link's mass, centre of mass and
-        inertia become those of the union (parallel-axis theorem:
+        about that centre of mass, tool-frame axes [kg m^2] (zero: a point mass). The last link's mass,
+        centre of mass and inertia become those of the union (parallel-axis theorem:
         I_c = sum_i R_i I_i R_i^T + m_i (|d_i|^2 E - d_i d_i^T), d_i = c_i - c).
+        The payload and the merged link obey the robot file's rules (RobotFileError otherwise): the
+        payload's inertia positive semi-definite with principal moments obeying the triangle
+        inequality, magnitudes within the reader's bounds.
         """
-        mp = float(mass)
-        cp = np.asarray(com, dtype=float)
-        Ip6 = np.asarray(inertia, dtype=float)
+        from .derive.robot_file import PARAM_RULES, inertia_problem
+        from .errors import RobotFileError
+
+        try:
+            mp = float(mass)
+            cp = np.asarray(com, dtype=float)
+            Ip6 = np.asarray(inertia, dtype=float)
+        except (TypeError, ValueError):
+            mp, cp, Ip6 = np.nan, np.zeros(0), np.zeros(0)
         if not (np.isfinite(mp) and mp > 0) or cp.shape != (3,) or Ip6.shape != (6,) or not np.all(np.isfinite([*cp, *Ip6])):
             raise InputError(f"with_payload: mass must be > 0 kg, com 3 numbers and inertia 6 numbers "
                              f"[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]; got mass={mass!r}, com={com!r}, inertia={inertia!r}")
+        # the payload by the reader's rules: each value's bound, then the tensor (zero allowed: a point mass)
+        checks = [("mass", "m", mp), *((f"com[{k}]", r, cp[k]) for k, r in enumerate(("rx", "ry", "rz"))),
+                  *((f"inertia[{k}]", r, Ip6[k]) for k, r in enumerate(("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")))]
+        for field, rule, v in checks:
+            problem = PARAM_RULES[rule][1](float(v))
+            if problem:
+                raise RobotFileError(f"with_payload: the payload's {field} = {float(v):.10g} {problem}")
+        problem = inertia_problem(Ip6, point_mass_ok=True)
+        if problem:
+            raise RobotFileError(f"with_payload: the payload's inertia {Ip6.tolist()} {problem}")
         k = len(LINK_PARAMS)
         i0 = (self.n - 1) * k
         P = dict(zip(LINK_PARAMS, self.params[i0:i0 + k]))
@@ -193,7 +230,9 @@ class Robot:
         p = self.params.copy()
         for name, v in changes.items():
             p[i0 + LINK_PARAMS.index(name)] = v
-        return self.with_params(p, label=f"payload {mp:g} kg")
+        spec = self.spec.with_params(p, context=f"with_payload ({mp:g} kg merged into link {self.n})")
+        return Robot(spec, self.module, self.manifest, self.folder, params=p, label=f"payload {mp:g} kg",
+                     backend=self._backend)
 
     def without_motors(self) -> "Robot":
         """Rigid-body only: rotor inertia G^2 Jm, viscous B and Coulomb Tc off (for tools that lack them)."""
