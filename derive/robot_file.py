@@ -150,6 +150,9 @@ class RobotSpec:
                 labels = ", ".join(f"{x}_{i + 1}" for x in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"))
                 raise RobotFileError(f"{context}: the inertia of link {i + 1} ({j.name}), [{labels}] = "
                                      f"{list(inertia)}, {problem}")
+            reflected = reflected_problem(b)
+            if reflected:
+                raise RobotFileError(f"{context}: {reflected[0]}_{i + 1} of joint {i + 1} ({j.name}): {reflected[1]}")
             motor = replace(j.motor, Jm=b["Jm"], G=b["G"], B=b["B"], Tc=(b["Tc_pos"], b["Tc_neg"]))
             joints.append(replace(j, mass=b["m"], com=(b["rx"], b["ry"], b["rz"]), inertia=inertia, motor=motor))
         gravity = tuple(p[k * self.n:])
@@ -256,6 +259,28 @@ assert set(PARAM_RULES) == set(LINK_PARAMS) | set(GLOBAL_PARAMS)
 def param_problem(name: str, value: float) -> str | None:
     """What is wrong with `value` for the parameter `name` (a LINK_PARAMS or GLOBAL_PARAMS name), or None."""
     return PARAM_RULES[name][1](value)
+
+
+#: the motor's terms as the joint sees them (what enters M, F): parameter -> (the product, its bound, unit, name)
+_REFLECTED = {
+    "Jm": (lambda b: b["G"] ** 2 * b["Jm"], INERTIA_MAX, "kg m^2", "rotor inertia at the joint, G^2 Jm"),
+    "B": (lambda b: b["G"] ** 2 * b["B"], VISCOUS_MAX, "N m s/rad", "viscous friction at the joint, G^2 B"),
+    "Tc_pos": (lambda b: abs(b["G"]) * b["Tc_pos"], TORQUE_MAX, "N m", "Coulomb friction at the joint, |G| Tc_pos"),
+    "Tc_neg": (lambda b: -abs(b["G"]) * b["Tc_neg"], TORQUE_MAX, "N m", "Coulomb friction at the joint, |G| |Tc_neg|"),
+}
+
+
+def reflected_problem(block: dict) -> tuple[str, str] | None:
+    """(parameter, what is wrong) when a motor term as the joint sees it (G^2 Jm, G^2 B, |G| Tc) exceeds the
+    bound of that quantity (INERTIA_MAX, VISCOUS_MAX, TORQUE_MAX), else None. `block`: LINK_PARAMS name ->
+    value, each already within its own bounds (so no product overflows). A motor term many orders of
+    magnitude above the links' makes M and tau so ill-conditioned that forward dynamics loses its digits."""
+    for name, (product, bound, unit, what) in _REFLECTED.items():
+        v = product(block)
+        if v > bound:
+            return name, (f"the {what} = {v:.6g} {unit} must be at most {_e(bound)} {unit} "
+                          f"(G = {block['G']:.10g}, {name} = {block[name]:.10g})")
+    return None
 
 
 def _moments(values) -> str:
@@ -488,7 +513,9 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     inertia positive definite with principal moments obeying the triangle inequality; G != 0;
     Jm, B >= 0; Tc = [>= 0, <= 0]; peak_torque, max_speed > 0; qlim lower < upper; magnitudes
     within LENGTH_MAX (1e3 m), ANGLE_MAX (1e4 rad), MASS_MAX (1e6 kg), INERTIA_MAX (1e6 kg m^2),
-    GEAR_MIN..GEAR_MAX (1e-6..1e6), VISCOUS_MAX, TORQUE_MAX, SPEED_MAX (1e6), GRAVITY_MAX (1e3 m/s^2).
+    GEAR_MIN..GEAR_MAX (1e-6..1e6), VISCOUS_MAX, TORQUE_MAX, SPEED_MAX (1e6), GRAVITY_MAX (1e3 m/s^2),
+    and the motor's terms as the joint sees them, G^2 Jm, G^2 B, |G| Tc, within INERTIA_MAX,
+    VISCOUS_MAX, TORQUE_MAX.
     An angle (alpha, theta, a revolute offset or qlim) beyond 2 pi gives a RobotFileWarning
     (probably degrees); it is warned about only when the whole file is valid.
     """
@@ -583,6 +610,10 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
             Tc = rd.vector(mt, "Tc", mwhere, 2, default=(0.0, 0.0))
             for k, pname in enumerate(("Tc_pos", "Tc_neg")):
                 rd.check(f"{mwhere}.Tc[{k}]", PARAM_RULES[pname][1], Tc[k], list(Tc))
+            reflected = reflected_problem({"Jm": Jm, "G": G, "B": B, "Tc_pos": Tc[0], "Tc_neg": Tc[1]})
+            if reflected:
+                field_ = {"Tc_pos": "Tc[0]", "Tc_neg": "Tc[1]"}.get(reflected[0], reflected[0])
+                raise rd.fail(f"{mwhere}.{field_}", reflected[1])
             peak = rd.number(mt, "peak_torque", mwhere) if "peak_torque" in mt else math.inf
             vmax = rd.number(mt, "max_speed", mwhere) if "max_speed" in mt else math.inf
             if "peak_torque" in mt:

@@ -135,6 +135,9 @@ PARAM_CASES = [
      lambda t: _joint_edit(t, 3, "com", "[1e200, 0.0, 0.0]")),
     ({"m_1": 1e308}, ("m_1 = 1e+308", "at most 1e6 kg"), lambda t: _joint_edit(t, 1, "mass", "1e308")),
     ({"gz": 1e5}, ("gz = 100000", "at most 1e3 m/s^2", "gravity z"), lambda t: _top_edit(t, "gravity", "[0.0, 0.0, 1e5]")),
+    # the motor as the joint sees it: G^2 B = 100^2 * 1e6 (each factor within its own bound)
+    ({"B_1": 1e6}, ("B_1 of joint 1 (q1)", "G^2 B = 1e+10 N m s/rad", "at most 1e6"),
+     lambda t: _motor_edit(t, 1, "B", "1e6")),
     ({"Ixy_2": 0.02}, ("inertia of link 2 (q2)", "Ixy_2", "principal moments", "[0.005, 0.01, 0.05]"),
      lambda t: _joint_edit(t, 2, "inertia", "[0.03, 0.03, 0.005, 0.02, 0.0, 0.0]")),
     ({"Ixx_1": -1.0}, ("inertia of link 1 (q1)", "not positive definite"),
@@ -237,8 +240,21 @@ def test_magnitudes_beyond_the_bounds_are_refused_at_read_time(edit, parts):
     _refused(edit(DEFAULT), "robot.toml: ", *parts)
 
 
+@pytest.mark.parametrize("key, value, parts", [
+    # found by tests/test_fuzz_robot_file.py: B = 1e6 at the shaft of a G = 100 joint read, then the
+    # derivation failed at its end with "forward dynamics does not invert inverse dynamics (error 7.4e-08)"
+    ("B", "1e6", ("joint 1 (q1).motor.B", "G^2 B = 1e+10 N m s/rad", "at most 1e6", "G = 100")),
+    ("Jm", "200.0", ("joint 1 (q1).motor.Jm", "G^2 Jm = 2e+06 kg m^2", "at most 1e6")),
+    ("Tc", "[2e4, 0.0]", ("joint 1 (q1).motor.Tc[0]", "|G| Tc_pos = 2e+06 N m")),
+    ("Tc", "[0.0, -2e4]", ("joint 1 (q1).motor.Tc[1]", "|G| |Tc_neg| = 2e+06 N m")),
+])
+def test_motor_terms_as_the_joint_sees_them_are_bounded(key, value, parts):
+    _refused(_motor_edit(DEFAULT, 1, key, value), *parts)
+
+
 def test_the_bounds_are_inclusive():
-    text = _joint_edit(_motor_edit(DEFAULT, 1, "G", "1e6"), 2, "a", "1e3")
+    text = _motor_edit(_motor_edit(_motor_edit(DEFAULT, 1, "G", "1e6"), 1, "Jm", "0.0"), 1, "B", "0.0")
+    text = _joint_edit(text, 2, "a", "1e3")
     spec = parse_robot(_joint_edit(text, 4, "mass", "1e6"))
     assert (spec.joints[0].motor.G, spec.joints[1].a, spec.joints[3].mass) == (1e6, 1e3, 1e6)
 
