@@ -125,9 +125,12 @@ class RobotSpec:
 
     def with_params(self, p, context: str = "with_params") -> "RobotSpec":
         """The same robot with the dynamic parameters of vector p (LINK_PARAMS blocks, then gravity),
-        validated by the rules the file reader applies (PARAM_RULES, check_inertia); a failure raises
-        RobotFileError naming `context`, the parameter (e.g. "Jm_1"), its value and the rule."""
-        p = [float(x) for x in p]
+        validated by the rules the file reader applies (PARAM_RULES, inertia_problem, reflected_problem);
+        a failure raises RobotFileError naming `context`, the parameter (e.g. "Jm_1"), its value and the rule."""
+        try:
+            p = [float(x) for x in p]
+        except (TypeError, ValueError) as e:
+            raise RobotFileError(f"{context}: the parameter vector must be numbers ({e})") from None
         k = len(LINK_PARAMS)
         if len(p) != k * self.n + len(GLOBAL_PARAMS):
             raise RobotFileError(f"{context}: a parameter vector of {k * self.n + len(GLOBAL_PARAMS)} numbers "
