@@ -25,6 +25,7 @@ import tomllib
 import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
@@ -207,6 +208,25 @@ def mutated_file(data, bases=tuple(DOCS)) -> str:
     return text
 
 
+def assert_physical(spec: RobotSpec) -> None:
+    """What every accepted robot must be, checked here without the reader's rule code: masses > 0;
+    inertias positive definite with principal moments obeying the triangle inequality (eigenvalues by
+    numpy's general eigvals, not the reader's eigvalsh); motor signs; and no product the dynamics forms
+    (m |r|^2, m a^2, G^2 Jm, G^2 B, |G| Tc, m g) anywhere near overflowing."""
+    g = math.sqrt(sum(x * x for x in spec.gravity))
+    for j in spec.joints:
+        xx, yy, zz, xy, yz, xz = j.inertia
+        I1, I2, I3 = sorted(np.linalg.eigvals(np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])).real)
+        assert I1 > 0 and I3 <= (I1 + I2) * (1 + 1e-6) + 1e-300, (j.name, j.inertia, (I1, I2, I3))
+        m = j.motor
+        assert j.mass > 0 and m.G != 0 and m.Jm >= 0 and m.B >= 0 and m.Tc[0] >= 0 >= m.Tc[1], j
+        assert j.qlim[0] < j.qlim[1], j
+        lengths = [*j.com, j.a, j.d, *(j.qlim if j.type == "prismatic" else ())]
+        products = [j.mass * x * x for x in lengths] + [m.G ** 2 * m.Jm, m.G ** 2 * m.B, abs(m.G) * m.Tc[0],
+                                                        abs(m.G) * m.Tc[1], j.mass * g, max(j.inertia, key=abs)]
+        assert all(abs(x) < 1e30 for x in products), (j.name, products)
+
+
 def read(text: str) -> RobotSpec | None:
     """parse_robot under the property: a spec, or None after a RobotFileError that names the source.
     Any other exception, and any warning but a RobotFileWarning, fails the test."""
@@ -219,6 +239,7 @@ def read(text: str) -> RobotSpec | None:
             assert isinstance(e, ScaraSymError)
             assert str(e).startswith("fuzz.toml: ") and len(str(e)) > len("fuzz.toml: ") + 10, str(e)
             return None
+        assert_physical(spec)
         # what the reader accepts, the parameter-vector rules (with_params, with_payload) accept
         assert spec.with_params(spec.params()).params() == spec.params()
     return spec
