@@ -193,9 +193,15 @@ def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int 
         if not np.all(np.isfinite(tau)):
             raise DerivationError(f"{spec.name}: inverse dynamics not finite at sample {s}")
         back = np.array(funcs["forward_dynamics"](q, qd, tau)).ravel()
-        if not np.allclose(back, qdd, rtol=1e-8, atol=1e-8):
+        # judged in torque space, relative to the largest term of the equation: a friction- or
+        # gravity-dominated joint loses digits of qdd to round-off in tau - C qd - G - F, not to a wrong model
+        residual = np.abs(M @ (back - qdd)).max() if np.all(np.isfinite(back)) else np.inf
+        terms = [tau, M @ qdd, np.array(funcs["gravity_torque"](q)).ravel(), np.array(funcs["friction_torque"](qd)).ravel()]
+        scale = max(1.0, *(np.abs(t).max() for t in terms))
+        if not residual <= 1e-9 * scale:
             raise DerivationError(f"{spec.name}: forward dynamics does not invert inverse dynamics at sample {s} "
-                                  f"(error {np.abs(back - qdd).max():.3g})")
+                                  f"(torque residual |M (qdd_back - qdd)| = {residual:.3g}, more than 1e-9 of the "
+                                  f"largest term {scale:.3g}; qdd error {np.abs(back - qdd).max():.3g})")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -370,3 +370,25 @@ def test_unknown_key_without_a_near_name_gets_no_suggestion():
 
 def test_errors_are_scara_sym_errors():
     assert issubclass(RobotFileError, ScaraSymError) and issubclass(RobotFileWarning, UserWarning)
+
+
+# -- the derivation's own numeric check judges a friction-dominated joint fairly ----------------------
+
+def test_a_friction_dominated_joint_within_the_bounds_derives(tmp_path):
+    """|G| Tc = 1e6 N m on a joint of 5e-4 kg m^2 (both within the reader's bounds): forward dynamics
+    loses digits of qdd to round-off in tau - F, which the check must not take for a wrong model."""
+    from scara_sym.derive.pipeline import check_functions, derive, write_generated
+
+    text = _motor_edit(_motor_edit(DEFAULT, 4, "Tc", "[2e4, 0.0]"), 4, "Jm", "0.0")
+    text = text.replace('name = "scara_tutorial"', 'name = "friction_heavy"')
+    spec = parse_robot(text, "friction_heavy.toml")
+    manifest = write_generated(derive(spec, text.encode(), progress=lambda m: None), tmp_path / "out",
+                               progress=lambda m: None)
+    assert manifest["robot"] == "friction_heavy"
+
+    # and the check still refuses forward dynamics of another model (m_4 doubled)
+    robot = scara_sym.load()
+    other = robot.with_params(m_4=2 * robot.params[robot.param_names.index("m_4")])
+    funcs = dict(robot.functions, forward_dynamics=other.functions["forward_dynamics"])
+    with pytest.raises(ScaraSymError, match="forward dynamics does not invert inverse dynamics"):
+        check_functions(robot.spec, funcs)
