@@ -4,7 +4,7 @@ The model (`RobotSpec`) is what every later stage reads: the derivation, the gen
 the runtime. Reading a file parses TOML data only (``tomllib``); nothing in it is evaluated.
 This module imports neither sympy nor casadi (numpy only), so the runtime can use it cheaply.
 
-Conventions (see CONVENTIONS.md): SI units; D-H rows in the file's convention (``modified``:
+Conventions (see docs/conventions.md): SI units; D-H rows in the file's convention (``modified``:
 the row of joint i carries alpha_{i-1}, a_{i-1}, d_i, theta_i; ``standard``: alpha_i, a_i, d_i,
 theta_i); revolute theta_i = q_i + offset_i, prismatic d_i = q_i + offset_i; inertia about the
 centre of mass in the link frame, ordered [Ixx, Iyy, Izz, Ixy, Iyz, Ixz].

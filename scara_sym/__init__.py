@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import importlib
 
-from .errors import (DerivationError, GeneratedCodeError, InputError, LimitError, RobotFileError, ScaraSymError,
-                     UnreachableError)
+from .errors import (DerivationError, GeneratedCodeError, InputError, LimitError, RobotFileError, RobotFileWarning,
+                     ScaraSymError, UnreachableError)
 from .robot import Robot, default_robot_file, load, shipped_robots
 
 __version__ = "0.1.0"
@@ -24,7 +24,8 @@ SUBMODULES = ("animation", "cartesian", "control", "derive", "display", "generat
               "plots", "simulate", "sizing", "trajectory", "transforms", "workspace")
 
 __all__ = ["load", "Robot", "default_robot_file", "shipped_robots", "ScaraSymError", "RobotFileError",
-           "DerivationError", "GeneratedCodeError", "InputError", "LimitError", "UnreachableError", "__version__",
+           "DerivationError", "GeneratedCodeError", "InputError", "LimitError", "UnreachableError", "RobotFileWarning",
+           "__version__",
            *SUBMODULES]
 
 
