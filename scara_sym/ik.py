@@ -249,6 +249,16 @@ class ScaraIK:
         if ref is None:
             pick = np.where(ok[0], 0, 1)
         else:
+            # a revolute joint with a full turn of room (limits [-pi, pi]) has two representatives of
+            # one angle (-pi and pi): per joint, the one nearer q_ref (the distance adds over joints)
+            r = np.broadcast_to(ref, (N, self.n))[:, rev]
+            v = cands[..., rev]
+            lo_r, hi_r = lo[rev], hi[rev]
+            for step in (2 * math.pi, -2 * math.pi):
+                alt = v + step
+                nearer = (alt >= lo_r - LIMIT_TOL) & (alt <= hi_r + LIMIT_TOL) & (np.abs(alt - r) < np.abs(v - r))
+                v = np.where(nearer, np.clip(alt, lo_r, hi_r), v)
+            cands[..., rev] = v
             d = np.linalg.norm(cands - ref, axis=2)
             d[~ok] = np.inf
             pick = np.argmin(d, axis=0)
@@ -296,15 +306,23 @@ class ScaraIK:
         ref = None if q_ref is None else np.asarray(q_ref, dtype=float).tolist()
         if ref is not None and len(ref) != self.n:
             return None
+        two_pi = 2 * math.pi
         for col in (0, 1):
             q = []
             for j, v in enumerate(Q[:, col].tolist()):
                 lo, hi = self.qlim_list[j]
-                if j in self.revolute_set and not (lo - LIMIT_TOL <= v <= hi + LIMIT_TOL):
-                    v += 2 * math.pi * math.ceil((lo - LIMIT_TOL - v) / (2 * math.pi))
+                revolute = j in self.revolute_set
+                if revolute and not (lo - LIMIT_TOL <= v <= hi + LIMIT_TOL):
+                    v += two_pi * math.ceil((lo - LIMIT_TOL - v) / two_pi)
                 if not (lo - LIMIT_TOL <= v <= hi + LIMIT_TOL):
                     break
-                q.append(min(max(v, lo), hi))
+                v = min(max(v, lo), hi)
+                if revolute and ref is not None:
+                    # a full turn of room (limits [-pi, pi]): -pi and pi both fit; the one nearer q_ref
+                    for alt in (v + two_pi, v - two_pi):
+                        if lo - LIMIT_TOL <= alt <= hi + LIMIT_TOL and abs(alt - ref[j]) < abs(v - ref[j]):
+                            v = min(max(alt, lo), hi)
+                q.append(v)
             else:
                 if ref is None:
                     return np.array(q)
@@ -322,6 +340,11 @@ class ScaraIK:
         if fast is not None:
             out, batch = fast
             return out if batch else out[0]
+        return self._per_pose_ik(pose, q_ref)
+
+    def _per_pose_ik(self, pose, q_ref=None):
+        """ik() through solve(): every 2 pi shift within the limits of every branch, the nearest to q_ref
+        (the general path: joint limits wider than a turn, and the poses whose failure needs explaining)."""
         results, batch = self.solve(pose)
         N = len(results)
         ref = None if q_ref is None else np.asarray(q_ref, dtype=float)
