@@ -202,7 +202,9 @@ class FastFunction:
     """Calls a CasADi Function with numpy arrays, one configuration or a batch (leading axis N).
 
     Inputs must be vectors (dense columns); outputs come back as float64 arrays of the
-    Function's output shape, with a leading N for a batch. Non-finite inputs raise InputError
+    Function's output shape (a 1x1 result a float, an r x 1 one a vector (r,)), or of `shapes`
+    when given (one numpy shape per output, e.g. (1, 1) for the mass matrix of a one-joint robot,
+    (6, 1) for its Jacobian, () for a float), with a leading N for a batch. Non-finite inputs raise InputError
     naming the argument and element (or sample); results that are not finite raise InputError
     naming the inputs (or the sample), instead of passing NaN on. Scalars never broadcast.
 
@@ -217,7 +219,7 @@ class FastFunction:
         # __call__ (a staticmethod), so that calling costs no bound-method or *args layer.
         return super().__new__(type(cls.__name__, (cls,), {"__module__": cls.__module__, "__doc__": cls.__doc__}))
 
-    def __init__(self, f: ca.Function, backend=None):
+    def __init__(self, f: ca.Function, backend=None, shapes=None):
         self.f = f
         self.name = f.name()
         self.n_in = f.n_in()
@@ -231,6 +233,12 @@ class FastFunction:
             if not f.sparsity_out(i).is_dense():
                 raise ValueError(f"{self.name}: output {f.name_out(i)} must be dense")
         self._out_sizes = [r * c for r, c in self.out_shapes]
+        if shapes is None:
+            shapes = [() if r * c == 1 else (r,) if c == 1 else (r, c) for r, c in self.out_shapes]
+        shapes = [tuple(int(k) for k in s) for s in shapes]
+        if len(shapes) != len(self.out_shapes) or any(math.prod(s) != sz for s, sz in zip(shapes, self._out_sizes)):
+            raise ValueError(f"{self.name}: shapes {shapes} do not fit the outputs {self.out_shapes}")
+        self.shapes = shapes
         self._rm = row_major(f)
         # one block: the inputs, then the outputs, so that one sum tells whether any is not finite
         sizes = self.in_sizes + self._out_sizes
@@ -239,10 +247,10 @@ class FastFunction:
         views = [self._block[a:b] for a, b in zip(offsets[:-1], offsets[1:])]
         self._in, self._out = views[:self.n_in], views[self.n_in:]
         self._takes = []
-        for o, (r, c) in zip(self._out, self.out_shapes):
-            if c > 1:
-                self._takes.append(o.reshape(r, c).copy)  # row-major already (row_major(f))
-            elif r > 1:
+        for o, shape in zip(self._out, self.shapes):
+            if len(shape) > 1:
+                self._takes.append(o.reshape(shape).copy)  # row-major already (row_major(f))
+            elif shape:
                 self._takes.append(o.copy)
             else:
                 self._takes.append(partial(o.__getitem__, 0))
@@ -425,7 +433,7 @@ class FastFunction:
     def _batch(self, arrays, N: int):
         """The batch of N points: arrays (N, size) C-contiguous float64."""
         if N == 0:
-            outs = [np.zeros((0,) if r * c == 1 else (0, r) if c == 1 else (0, r, c)) for r, c in self.out_shapes]
+            outs = [np.zeros((0, *shape)) for shape in self.shapes]
             return outs[0] if len(outs) == 1 else tuple(outs)
         for a in arrays:
             if not np.isfinite(a).all():
@@ -434,10 +442,10 @@ class FastFunction:
             self._materialise()
         outs = self._engine.run(arrays, N, self._out_sizes)
         result = []
-        for o, (r, c) in zip(outs, self.out_shapes):
+        for o, shape in zip(outs, self.shapes):
             if not np.isfinite(o).all():
                 bad = int(np.argwhere(~np.isfinite(o))[0][0])
                 raise InputError(f"{self.name}: the result is not finite at sample {bad} for finite inputs "
                                  + ", ".join(f"{n}={a[bad].tolist()}" for n, a in zip(self.in_names, arrays)))
-            result.append(o.reshape(N) if r * c == 1 else o if c == 1 else o.reshape(N, r, c))
+            result.append(o if len(shape) == 1 else o.reshape(N, *shape))
         return result[0] if len(result) == 1 else tuple(result)

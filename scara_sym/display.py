@@ -73,7 +73,7 @@ def dh_table(robot: Robot) -> str:
         rows.append(row)
     if named:
         header.insert(1, "name")
-    lines = [f"{spec.name}: {spec.n} joints ({spec.joint_types}), {kind}"]
+    lines = [f"{spec.name}: {spec.n} joint{'' if spec.n == 1 else 's'} ({spec.joint_types}), {kind}"]
     if spec.description:
         lines.append(f"  {spec.description}")
     lines.append(_table(header, rows, align="r" * (len(header) - 2) + "ll"))

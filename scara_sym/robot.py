@@ -94,6 +94,22 @@ _METHODS = ("fk", "link_frames", "jacobian", "mass_matrix", "coriolis", "gravity
             "inverse_dynamics", "forward_dynamics", "kinetic_energy", "potential_energy")
 
 
+def _method_shapes(name: str, n: int) -> list[tuple[int, ...]]:
+    """The numpy shape of each output of a method for one configuration, for every n (a 1x1 CasADi
+    result of a one-joint robot is still M (1, 1), J (6, 1), tau (1,)); energies are floats."""
+    if name == "fk":
+        return [(4, 4)]
+    if name == "link_frames":
+        return [(4, 4)] * (n + 1)
+    if name == "jacobian":
+        return [(6, n)]
+    if name in ("mass_matrix", "coriolis"):
+        return [(n, n)]
+    if name in ("kinetic_energy", "potential_energy"):
+        return [()]
+    return [(n,)]  # torques and accelerations
+
+
 class Robot:
     """A robot's closed-form kinematics and dynamics as fast numpy methods.
 
@@ -126,7 +142,8 @@ class Robot:
         self._ik_solver = None  # the closed-form IK, built on first use
         # backend: "auto" | "compiled" | "interpreted" (None: $SCARA_SYM_BACKEND, else "auto"); see compiled.py
         self._backend = backend if hasattr(backend, "description") else select_backend(backend)
-        self._fast = {name: FastFunction(self.functions[name], self._backend) for name in _METHODS}
+        self._fast = {name: FastFunction(self.functions[name], self._backend, shapes=_method_shapes(name, self.n))
+                      for name in _METHODS}
 
     def __repr__(self):
         extra = f", {self.label}" if self.label else ""
