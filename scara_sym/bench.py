@@ -347,13 +347,15 @@ def _import_rtb():
     return rtb, None
 
 
-def _ik_start(robot) -> tuple[np.ndarray, tuple[int, ...]]:
+def _ik_start(robot) -> tuple[np.ndarray, tuple[int, ...] | None]:
     """The numerical IKs' start (the middle of the joint limits, +-pi for unlimited revolute
-    joints) and task mask (as Robot.ik uses for chains without a closed form)."""
+    joints) and task mask: [x y z . . rz] for the SCARA family, else the components Robot.ik
+    matches for the chain (scara_sym.numeric_ik.task_mask; None when the chain does not tell)."""
+    from .numeric_ik import task_mask
+
     lo, hi = robot.qlim[:, 0].copy(), robot.qlim[:, 1].copy()
     lo[~np.isfinite(lo)], hi[~np.isfinite(hi)] = -math.pi, math.pi
-    n = robot.n
-    mask = (1, 1, 1, 1, 1, 1) if n >= 6 else (1, 1, 1, 0, 0, 1) if n >= 4 else (1, 1, 1, 0, 0, 0)
+    mask = (1, 1, 1, 0, 0, 1) if robot.has_closed_form_ik else task_mask(robot)[0]
     return (lo + hi) / 2, mask
 
 
@@ -493,6 +495,8 @@ def _args(name: str, q, qd, qdd, tau):
 
 def _rel_diff(a, b) -> float:
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape and a.size == b.size:
+        b = b.reshape(a.shape)  # a peer's one-joint results drop unit axes (Pinocchio's J (6,) for (6, 1))
     return float(np.max(np.abs(a - b)) / max(1.0, float(np.max(np.abs(b)))))
 
 
@@ -597,7 +601,8 @@ def measure(robot=None, quick: bool = False, points: int | None = None, repeat: 
     side = PinocchioSide(robot.spec, pin) if pin is not None else None
     q_start, mask = _ik_start(robot)
     rtb_mod, rtb_missing = _import_rtb() if rtb else (None, "left out (rtb=False)")
-    rside = RtbSide(robot.spec, rtb_mod, q0=q_start, mask=mask) if rtb_mod is not None else None
+    rside = (RtbSide(robot.spec, rtb_mod, q0=q_start, **({} if mask is None else {"mask": mask}))
+             if rtb_mod is not None else None)
 
     Q, QD, QDD, TAU = _states(robot, N, seed)
     q, qd, qdd, tau = Q[0].copy(), QD[0].copy(), QDD[0].copy(), TAU[0].copy()
@@ -691,7 +696,8 @@ def measure(robot=None, quick: bool = False, points: int | None = None, repeat: 
         "pinocchio_available": side is not None, "pinocchio_missing": missing,
         "pinocchio_crba_symmetric": side.crba_symmetric if side is not None else None,
         "rtb_available": rside is not None, "rtb_missing": rtb_missing,
-        "ik": {"closed_form": bool(robot.has_closed_form_ik), "q0": q_start.tolist(), "mask": list(mask),
+        "ik": {"closed_form": bool(robot.has_closed_form_ik), "q0": q_start.tolist(),
+               "mask": None if mask is None else list(mask),
                "rtb_tol": RTB_IK_TOL, "poses": "fk of the batch's configurations (every pose reachable)"},
         "simulation_skipped": sim_skipped,
         "machine": _machine(pin, robot, rside.version if rside is not None else None),
@@ -718,6 +724,11 @@ def _ik_row(robot, kind: str, Q, settings: dict, q_start, mask, rside, timed) ->
         row["points"] = N
     row["pinocchio_calls"] = PIN_CALLS["ik"]
     fns = {}
+    if mask is None:  # the chain does not tell which task components to match: nothing to time
+        from .numeric_ik import task_mask
+
+        row["scara_sym_calls"] = f"not measured: {task_mask(robot)[1]}"
+        return row
 
     def numeric():
         return [robot.ik_numeric(T, q0=q_start, mask=mask) for T in poses]
@@ -881,8 +892,10 @@ def format_table(res: dict) -> str:
                 f"{ik1['scara_sym_calls']}")
         if info["closed_form"]:
             text += " (casadi call: functions['ik'] on (x, y, z, yaw), both elbow branches)"
-        text += (f"; the numerical IKs start from q0 = {q0} (the middle of the joint limits), mask "
-                 f"{info['mask']}; Pinocchio has none.")
+        if info["mask"] is not None:
+            text += (f"; the numerical IKs start from q0 = {q0} (the middle of the joint limits), mask "
+                     f"{info['mask']}")
+        text += "; Pinocchio has none."
         lines.append(text)
         if info["closed_form"] and ik1.get("scara_sym_numeric_us") is not None:
             lines.append(f"  reference: scara-sym's own numerical LM, robot.ik_numeric(T, q0, mask): "

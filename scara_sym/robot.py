@@ -303,32 +303,31 @@ class Robot:
 
     def ik_numeric(self, pose, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200):
         """Levenberg-Marquardt IK of one 4x4 pose with a task mask (the toolbox's ikine): NumericIKResult
-        (q, converged, residual, iterations, reason). For chains without a closed form, or to compare."""
+        (q, converged, residual, iterations, reason, mask / components). mask=None: the components the
+        chain controls (scara_sym.numeric_ik.task_mask). For chains without a closed form, or to compare."""
         from .numeric_ik import solve
 
         return solve(self, pose, q0=q0, mask=mask, tol=tol, max_iter=max_iter)
 
-    def _numeric_ik_or_raise(self, pose, q_ref):
-        from .numeric_ik import solve
+    def _numeric_ik_or_raise(self, pose, q_ref, mask=None):
+        from .numeric_ik import ik
 
-        T = np.asarray(pose, dtype=float)
-        if T.shape != (4, 4):
-            raise InputError(f"ik: {self.name} has no closed-form IK; the numerical solver takes one 4x4 pose, "
-                             f"got shape {T.shape}")
-        # as many task components as there are joints: all six, else the SCARA-like [x y z . . rz], else position
-        mask = (1, 1, 1, 1, 1, 1) if self.n >= 6 else (1, 1, 1, 0, 0, 1) if self.n >= 4 else (1, 1, 1, 0, 0, 0)
-        res = solve(self, T, q0=q_ref, mask=mask)
-        if not res.converged:
-            raise UnreachableError(f"{self.name}: numerical IK did not converge ({res.reason}): residual "
-                                   f"{res.residual:.3g} after {res.iterations} iterations; the pose may be out of reach")
-        return res.q
+        return ik(self, pose, q_ref=q_ref, mask=mask)
 
     # -- Jacobian extras --------------------------------------------------------------------------
     def manipulability(self, q, rows=None):
         """Yoshikawa's measure sqrt(det(J_r J_r^T)) over the task rows `rows` of J (default: [vx, vy, vz,
-        wz] for a SCARA-family robot, all six otherwise; sqrt(det(J^T J)) when there are more rows than joints)."""
+        wz] for a SCARA-family robot, else the components ik matches (numeric_ik.task_mask: [vx vy] for a
+        planar 2R arm, [vx vy wz] for a planar 3R), else all six; sqrt(det(J^T J)) when there are more
+        rows than joints)."""
         if rows is None:
-            rows = [0, 1, 2, 5] if self.has_closed_form_ik else list(range(6))
+            if self.has_closed_form_ik:
+                rows = [0, 1, 2, 5]
+            else:
+                from .numeric_ik import task_mask
+
+                mask, _ = task_mask(self)
+                rows = list(range(6)) if mask is None else [i for i in range(6) if mask[i]]
         J = self.jacobian(q)[..., rows, :]
         A = J @ np.swapaxes(J, -1, -2) if len(rows) <= self.n else np.swapaxes(J, -1, -2) @ J
         return np.sqrt(np.clip(np.linalg.det(A), 0.0, None))
@@ -354,14 +353,25 @@ class Robot:
         """
         return self._scara_ik.ik_all(pose)
 
-    def ik(self, pose, q_ref=None):
-        """The solution nearest q_ref (None: the first of ik_all) within the limits: (n,), or (N, n).
+    def ik(self, pose, q_ref=None, mask=None):
+        """A joint configuration within the limits that puts the tool at `pose`: (n,), or (N, n) for a batch.
 
-        Chains outside the SCARA family: the numerical solver from q_ref (one 4x4 pose; all six
-        components for six joints or more, [x y z rz] for four or five, the position for fewer),
-        raising UnreachableError when it does not converge."""
+        SCARA-family chains: the closed form, the solution nearest q_ref (None: the first of ik_all);
+        it matches [x y z . . rz] (pose: a 4x4 matrix or (x, y, z, yaw)).
+        Other chains: the numerical solver (4x4 poses) from q_ref, then from a few other starts,
+        raising UnreachableError when none converges. It matches the task components `mask`, six
+        0/1 flags [x y z rx ry rz]; None: those the chain controls (scara_sym.numeric_ik.task_mask(robot)
+        says which and why: all six for a six-axis arm, [x y z rz] for four or five joints when
+        independent, [x y rz] for a planar 3R arm, [x y] for a planar 2R arm, rz for a one-joint
+        pendulum); when the chain does not tell, an InputError asks for `mask`. A mask other than
+        [1 1 1 0 0 1] on a SCARA-family chain uses the numerical solver."""
         if not self.has_closed_form_ik:
-            return self._numeric_ik_or_raise(pose, q_ref)
+            return self._numeric_ik_or_raise(pose, q_ref, mask)
+        if mask is not None:
+            from .numeric_ik import check_mask
+
+            if check_mask(self, mask, "ik") != (1, 1, 1, 0, 0, 1):
+                return self._numeric_ik_or_raise(pose, q_ref, mask)
         return self._scara_ik.ik(pose, q_ref)
 
     def ik_solutions(self, pose):

@@ -133,3 +133,118 @@ def test_cli_info_on_a_small_robot(name, capsys):
     assert "Reflected rotor inertia" in out and "| joint |" in out
     if name == "one_joint":
         assert "one_joint: 1 joint (R)" in out
+
+
+# -- ik on small chains (issue 10, item 13) --------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def rp_arm():
+    return _load("rp_arm")
+
+
+def test_ik_chooses_the_components_a_small_chain_controls(small, rp_arm):
+    from scara_sym.numeric_ik import task_mask
+
+    assert task_mask(small[1])[0] == (0, 0, 0, 0, 0, 1)
+    assert task_mask(small[2])[0] == (1, 1, 0, 0, 0, 0)
+    assert task_mask(small[3])[0] == (1, 1, 0, 0, 0, 1)
+    assert task_mask(rp_arm)[0] is None
+    T = small[2].fk([0.3, 0.9])
+    assert small[2].ik_numeric(T, mask=None).components == ("x", "y")
+    assert small[3].ik_numeric(small[3].fk([0.3, 0.9, -0.4]), mask=None).components == ("x", "y", "rz")
+
+
+def test_planar2r_ik_of_fk_reaches_the_position(small):
+    r = small[2]
+    rng = np.random.default_rng(4)
+    Q = rng.uniform(r.qlim[:, 0], r.qlim[:, 1], size=(40, 2))
+    T = r.fk(Q)
+    for k in range(len(Q)):
+        q = r.ik(T[k])
+        assert np.all(q >= r.qlim[:, 0]) and np.all(q <= r.qlim[:, 1])
+        np.testing.assert_allclose(r.fk(q)[:3, 3], T[k][:3, 3], atol=1e-9)
+    # from q_ref = q the solution is q itself (the other elbow branch reaches the same point)
+    np.testing.assert_allclose(r.ik(T, q_ref=Q), Q, atol=1e-8)
+
+
+def test_planar3r_ik_of_fk_matches_the_whole_pose(small):
+    """Three joints control x, y and the tool's angle: the whole pose comes back, not only the position."""
+    r = small[3]
+    rng = np.random.default_rng(5)
+    Q = rng.uniform(r.qlim[:, 0], r.qlim[:, 1], size=(40, 3))
+    T = r.fk(Q)
+    for k in range(len(Q)):
+        np.testing.assert_allclose(r.fk(r.ik(T[k])), T[k], atol=1e-9, err_msg=f"pose {k}, q = {Q[k]}")
+    back = r.ik(T, q_ref=np.clip(Q + 0.05, r.qlim[:, 0], r.qlim[:, 1]))  # a batch
+    assert back.shape == (40, 3)
+    np.testing.assert_allclose(r.fk(back), T, atol=1e-9)
+
+
+def test_one_joint_ik(small):
+    r = small[1]
+    for q in (-3.0, -0.4, 0.0, 1.2, 3.1):
+        np.testing.assert_allclose(r.ik(r.fk([q])), [q], atol=1e-9)
+
+
+def test_ik_asks_for_the_mask_when_the_chain_does_not_tell(rp_arm):
+    q = np.array([0.4, 0.1])
+    with pytest.raises(scara_sym.InputError, match=r"rp_arm .* moves x, y, z, rz with rank 2.*robot\.ik\(pose, mask="):
+        rp_arm.ik(rp_arm.fk(q))
+    np.testing.assert_allclose(rp_arm.ik(rp_arm.fk(q), mask=[0, 0, 1, 0, 0, 1]), q, atol=1e-9)
+    with pytest.raises(scara_sym.InputError, match="ik: the mask asks for 3 task components but rp_arm has 2 joints"):
+        rp_arm.ik(rp_arm.fk(q), mask=[1, 1, 1, 0, 0, 0])
+    with pytest.raises(scara_sym.InputError, match=r"ik: mask must be six 0/1 flags"):
+        rp_arm.ik(rp_arm.fk(q), mask=[1, 1])
+
+
+def test_ik_mask_on_a_scara(robots):
+    scara = robots["scara_tutorial"]
+    q = np.array([0.5, 1.0, 0.1, -0.3])
+    T = scara.fk(q)
+    np.testing.assert_allclose(scara.ik(T, mask=(1, 1, 1, 0, 0, 1)), scara.ik(T), atol=0)  # the closed form
+    pos = scara.ik(T, q_ref=q + 0.2, mask=[1, 1, 1, 0, 0, 0])  # numerical, position only
+    np.testing.assert_allclose(scara.fk(pos)[:3, 3], T[:3, 3], atol=1e-9)
+
+
+def test_unreachable_small_chain_says_so(small):
+    r = small[2]
+    T = r.fk([0.2, 0.3])
+    T[0, 3] += 2.0  # beyond the 0.7 m reach
+    with pytest.raises(scara_sym.UnreachableError, match=r"numerical IK did not converge .*matching \[x y \. \. \. \.\]"):
+        r.ik(T)
+
+
+def test_manipulability_of_a_planar_2r_uses_its_task_rows(small):
+    """Yoshikawa's measure of a planar 2R over [vx vy] is l1 l2 |sin q2| (zero when stretched or folded)."""
+    r = small[2]
+    q = np.random.default_rng(6).uniform(r.qlim[:, 0], r.qlim[:, 1], size=(50, 2))
+    np.testing.assert_allclose(r.manipulability(q), 0.4 * 0.3 * np.abs(np.sin(q[:, 1])), atol=1e-14)
+
+
+task_mask_of = {"one_joint": (0, 0, 0, 0, 0, 1), "planar2r": (1, 1, 0, 0, 0, 0)}
+
+
+@pytest.mark.parametrize("name", ["one_joint", "planar2r", "rp_arm"])
+def test_bench_runs_on_small_robots(name, tmp_path, capsys):
+    from scara_sym import bench
+
+    path = tmp_path / "bench.json"
+    rc = bench.main(["--quick", "--robot", str(ROBOTS_DIR / f"{name}.toml"), "--points", "20", "--repeat", "1",
+                     "--no-sim", "--json", str(path)])
+    out = capsys.readouterr().out
+    assert rc == 0, out
+    import json
+
+    res = json.loads(path.read_text())
+    ik_single = next(r for r in res["rows"] if r["kind"] == "single" and r["quantity"] == "ik")
+    if name == "rp_arm":
+        assert res["ik"]["mask"] is None and ik_single["scara_sym_calls"].startswith("not measured:")
+        assert "mask=" in ik_single["scara_sym_calls"]
+    else:
+        # (the bench's ik_numeric starts at the middle of the limits: for these arms the stretched singularity,
+        # from which not every pose converges; robot.ik restarts, the bench's reference does not)
+        assert ik_single["scara_sym_us"] > 0 and ik_single["scara_sym_numeric_converged"].endswith("/10")
+        assert res["ik"]["mask"] == list(task_mask_of[name])
+    for row in res["rows"]:
+        if row["quantity"] != "ik":
+            assert row["scara_sym_us"] > 0, row
