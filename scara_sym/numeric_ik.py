@@ -4,7 +4,7 @@ The error of a configuration is the 6-vector e = [p* - p(q); log(R* R(q)^T)] (po
 orientation as a rotation vector in rad, both in the world frame); the mask keeps the
 components that matter, as the toolbox's ikine mask (for a SCARA: [1 1 1 0 0 1]). Each step
 
-    dq = (J_m^T W J_m + lambda I)^-1 J_m^T W e_m,   q <- clip(q + dq, qlim)
+    dq = (J_m^T J_m + lambda I)^-1 J_m^T e_m,   q <- clip(q + dq, qlim)
 
 with lambda adapted (smaller after a step that lowers |e|, larger after one that does not).
 The result says whether it converged, with what residual and after how many iterations;
@@ -90,8 +90,6 @@ RESTARTS = 40
 RESTART_ITER = 30
 
 
-
-
 class _PerRobot:
     """What the solver keeps per Robot (a Robot is immutable): limits, starts, task, step Functions."""
 
@@ -172,15 +170,15 @@ def check_mask(robot, mask, who: str = "ik_numeric") -> tuple[int, ...]:
     """mask as six 0/1 ints, or InputError naming the argument."""
     masks = _per_robot(robot).masks
     key = tuple(mask) if isinstance(mask, (tuple, list)) else None
-    got = masks.get(key) if key is not None else None
+    try:
+        got = masks.get(key) if key is not None else None
+    except TypeError:  # unhashable entries (they fail the check below)
+        key = got = None
     if got is not None:
         return got
     got = _check_mask(robot, mask, who)
     if key is not None:
-        try:
-            masks[key] = got
-        except TypeError:  # unhashable entries
-            pass
+        masks[key] = got
     return got
 
 

@@ -248,3 +248,35 @@ def test_bench_runs_on_small_robots(name, tmp_path, capsys):
     for row in res["rows"]:
         if row["quantity"] != "ik":
             assert row["scara_sym_us"] > 0, row
+
+
+def test_the_step_functions_rotation_error_inverts_rodrigues():
+    """The CasADi rotation vector of the solver's step: exp([v]x) (Rodrigues) gives R back, for random
+    rotations and at the special cases (identity, tiny angles, pi and a hair below)."""
+    import casadi as ca
+
+    from scara_sym.numeric_ik import _rotation_vector_sx
+
+    R = ca.SX.sym("R", 3, 3)
+    f = ca.Function("rv", [R], [_rotation_vector_sx(R)])
+
+    def rodrigues(v):
+        a = np.linalg.norm(v)
+        K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+        if a < 1e-12:
+            return np.eye(3) + K
+        K /= a
+        return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+    rng = np.random.default_rng(9)
+    cases = [rng.normal(size=3) for _ in range(30)]
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    cases += [np.zeros(3), 1e-10 * axis, 1e-7 * axis, math.pi * axis, (math.pi - 1e-8) * axis,
+              (math.pi - 1e-5) * axis, math.pi * np.array([0.0, 0.0, 1.0]), math.pi * np.array([1.0, 0.0, 0.0])]
+    for v in cases:
+        v = v if np.linalg.norm(v) <= math.pi else v / np.linalg.norm(v) * (np.linalg.norm(v) % math.pi)
+        Rv = rodrigues(v)
+        got = np.array(f(Rv)).ravel()
+        assert np.all(np.isfinite(got)) and np.linalg.norm(got) <= math.pi + 1e-12
+        np.testing.assert_allclose(rodrigues(got), Rv, atol=1e-7, err_msg=f"v = {v}")
