@@ -185,7 +185,7 @@ def _import_pinocchio():
 
 
 class PinocchioSide:
-    """A Pinocchio model of `spec` (the conventions of CONVENTIONS.md) and the calls the
+    """A Pinocchio model of `spec` (the conventions of docs/conventions.md) and the calls the
     benchmark times. Built here, not taken from the tests, so the installed package can run it;
     tests/test_bench.py checks it against tests/pinocchio_ref.py."""
 

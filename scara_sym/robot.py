@@ -23,7 +23,7 @@ import numpy as np
 from ._calls import FastFunction
 from .compiled import select_backend
 from .derive.robot_file import LINK_PARAMS, RobotSpec, parse_robot
-from .errors import GeneratedCodeError, InputError, ScaraSymError, UnreachableError
+from .errors import GeneratedCodeError, InputError, ScaraSymError
 
 DEFAULT_ROBOT = "scara_tutorial"
 
@@ -147,7 +147,7 @@ class Robot:
 
     def __repr__(self):
         extra = f", {self.label}" if self.label else ""
-        return f"<Robot {self.name!r}: {self.n} joints {self.joint_types}, {self.spec.convention} D-H{extra}>"
+        return f"<Robot {self.name!r}: {self.n} joint{'s' if self.n != 1 else ''} {self.joint_types}, {self.spec.convention} D-H{extra}>"
 
     @property
     def backend(self) -> str:
