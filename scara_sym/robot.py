@@ -426,16 +426,41 @@ class Robot:
         return self._scara_ik.reachable(points)
 
 
+def toolkit_fingerprint() -> str:
+    """sha256 of what decides the generated code besides the robot file: scara-sym's version and the
+    source of its derivation (derive/*.py), the sympy and casadi versions, the Python version. A
+    cached derivation made by another toolkit is never loaded: it has another key."""
+    from importlib import metadata
+
+    from . import derive as derive_pkg
+
+    h = hashlib.sha256()
+    versions = []
+    for dist in ("sympy", "casadi"):
+        try:
+            versions.append(f"{dist} {metadata.version(dist)}")
+        except metadata.PackageNotFoundError:
+            versions.append(f"{dist} -")
+    from . import __version__
+
+    h.update("\n".join([f"scara-sym {__version__}", *versions, sys.version.split()[0]]).encode())
+    for f in sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")):
+        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 def _derive_cached(path: Path, progress) -> Path:
-    """A robot file's generated folder in the user cache, derived on first use (keyed by content hash)."""
+    """A robot file's generated folder in the user cache, derived on first use, keyed by the file's
+    content and the toolkit's fingerprint (a derivation by another version of the derivation code,
+    sympy or casadi is not reused)."""
     from .derive.pipeline import derive, write_generated
     from .derive.python_writer import regenerate_command
 
     raw = path.read_bytes()
     spec = parse_robot(raw, source=str(path))
-    sha = hashlib.sha256(raw).hexdigest()
+    key = hashlib.sha256(hashlib.sha256(raw).digest() + toolkit_fingerprint().encode()).hexdigest()
     root = Path(os.environ.get("SCARA_SYM_CACHE", Path.home() / ".cache" / "scara_sym"))
-    folder = root / f"{spec.name}-{sha[:16]}"
+    folder = root / f"{spec.name}-{key[:16]}"
     if not (folder / "manifest.json").is_file():
         d = derive(spec, raw, progress=progress)
         try:

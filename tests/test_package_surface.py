@@ -130,3 +130,23 @@ def test_readme_robot_file_example_has_its_own_name():
     block = readme.split("## The robot file", 1)[1].split("```toml", 1)[1].split("```", 1)[0]
     name = re.search(r'^name\s*=\s*"([^"]+)"', block, re.M).group(1)
     assert name not in scara_sym.shipped_robots()
+
+
+def test_a_cached_derivation_of_another_toolkit_is_not_loaded(monkeypatch, tmp_path):
+    """The derivation cache is keyed by the robot file and the toolkit (derive/ sources, sympy, casadi,
+    scara-sym versions): after a toolkit change the stale folder is not reused."""
+    import scara_sym.robot as robot_mod
+
+    monkeypatch.setenv("SCARA_SYM_CACHE", str(tmp_path / "cache"))
+    path = ROOT / "tests" / "robots" / "one_joint.toml"
+    said = []
+    first = scara_sym.load(path, progress=said.append)
+    assert said, "the first load derives"
+    said.clear()
+    again = scara_sym.load(path, progress=said.append)
+    assert again.folder == first.folder and not said, "the same toolkit reuses the cached folder"
+    real = robot_mod.toolkit_fingerprint()
+    monkeypatch.setattr(robot_mod, "toolkit_fingerprint", lambda: "another toolkit " + real)
+    other = scara_sym.load(path, progress=said.append)
+    assert other.folder != first.folder and said, "another toolkit derives anew"
+    assert other.folder.parent == first.folder.parent
