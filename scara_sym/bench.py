@@ -1,6 +1,6 @@
 """How fast scara-sym's closed-form functions are, next to Pinocchio and roboticstoolbox-python.
 
-    scara-sym bench                    # the default robot: prints the table (30-60 s)
+    scara-sym bench                    # the default robot: prints the table (30-60 s on a quiet 2-core machine, up to 2-3x that under load)
     scara-sym bench --robot my.toml    # another robot file (or a generated folder)
     scara-sym bench --quick            # a fast, rougher run
     scara-sym bench --json out.json    # also save the results (and the table) as JSON
@@ -1079,7 +1079,7 @@ def main(argv=None) -> int:
         ap.error("--points and --repeat must be at least 1")
 
     progress = (lambda line: print(line, file=sys.stderr, flush=True)) if args.verbose else None
-    print(f"scara-sym bench: measuring{' (quick)' if args.quick else ' (30-60 s)'}...", file=sys.stderr,
+    print(f"scara-sym bench: measuring{' (quick)' if args.quick else ' (30-60 s on a quiet machine)'}...", file=sys.stderr,
           flush=True)
     try:
         res = measure(args.robot, quick=args.quick, points=args.points, repeat=args.repeat,

@@ -150,3 +150,16 @@ def test_a_cached_derivation_of_another_toolkit_is_not_loaded(monkeypatch, tmp_p
     other = scara_sym.load(path, progress=said.append)
     assert other.folder != first.folder and said, "another toolkit derives anew"
     assert other.folder.parent == first.folder.parent
+
+
+def test_readme_wall_clock_figures_are_ranges_with_their_machine():
+    """Wall-clock claims depend on the machine and its load: the README says what it was measured on
+    and gives each as a range, with the command that reproduces it."""
+    readme = (ROOT / "README.md").read_text()
+    about = readme.split("## About the figures", 1)[1].split("\n## ", 1)[0]
+    assert "2-core" in about and "ratio" in about
+    rng = r"\d+(?:\.\d+)?-\d+(?:\.\d+)? s"
+    prose = " ".join(readme.split())
+    for claim in (r"derives and writes in " + rng, r"pictures into DIR \(" + rng, rng + r" for the Puma 560 in all",
+                  r"stored outputs \(" + rng, r"a million samples in " + rng):
+        assert re.search(claim, prose), f"README: no range where {claim!r} is expected"
