@@ -18,9 +18,10 @@ sha256 of the library file itself. The library also exports `scara_sym_key()`, r
 A library is verified before it is loaded: its bytes must hash to the checksum in its name (read
 before dlopen, so a truncated or damaged file is never mapped: it would crash the process), and
 after loading it must report the key of its entry (a library of another Function or parameter
-set, even under a self-consistent name, is refused). One that fails, or a `<key>*.so` without a
-checksum in its name (the layout of scara-sym before this check), is not loaded: a CacheWarning
-names the file and what was wrong, the file is removed and the library rebuilt. Verification
+set, even under a self-consistent name, is refused). One that fails is not loaded: a CacheWarning
+names the file and what was wrong, the file is removed and the library rebuilt. Only names of
+the form `<key>-<sha256>.so` are ever loaded; a `<key>.so` (the layout of scara-sym before this
+check) is passed over without a word and left where it is. Verification
 costs one sha256 of a ~55 kB file per Function and process (about 0.1 ms). A verified library is
 loaded, never rebuilt. A build works in a private temporary folder inside the cache folder
 (compiling `<key>.c` from there, so the bytes depend only on the source and the compiler) and
@@ -221,14 +222,13 @@ def _verified(folder: Path, key: str) -> tuple[Path | None, list[tuple[Path, str
     """(a library of the entry `key` whose bytes match the checksum in its name, or None;
     [(file, what is wrong), ...] for every other file of the entry). Reads, never loads."""
     good, bad = None, []
-    try:
-        candidates = sorted(folder.glob(f"{key}*.so"))
+    try:  # only `<key>-<sha256>.so` is ever loaded: other names (an older scara-sym's `<key>.so`) are passed over
+        candidates = sorted(folder.glob(f"{key}-*.so"))
     except OSError:
         candidates = []
     for path in candidates:
         m = _CHECKED_NAME.fullmatch(path.name)
         if m is None or m["key"] != key:
-            bad.append((path, "no checksum in its name (written by an older scara-sym, or put there by hand)"))
             continue
         try:
             data = path.read_bytes()

@@ -153,17 +153,19 @@ def test_bytes_flipped_in_the_middle_are_caught(cache, reference):
     _check_clean(folder, reference)
 
 
-def test_a_library_without_its_checksum_is_not_trusted(cache, reference):
-    # the layout before the fix, `<key>.so` with nothing to check it by, here holding foreign code
+def test_a_library_without_its_checksum_is_never_loaded(cache, reference):
+    # the layout before the fix, `<key>.so` with nothing to check it by, here holding foreign code:
+    # only `<key>-<sha256>.so` names are ever loaded, so it is passed over (silently: an upgrade
+    # leaves such files in every user's cache) and the entry is built anew
     folder, own, foreign = cache
     key = own.name[:64]
     for p in folder.glob(f"{key}*.so"):
         p.unlink()
     legacy = folder / f"{key}.so"
     shutil.copyfile(foreign, legacy)
-    _check(_later_run(folder), reference, legacy, "no checksum")
-    assert not legacy.exists()  # removed, so that it warns only once
     _check_clean(folder, reference)
+    assert legacy.read_bytes() == foreign.read_bytes()  # not ours to judge or delete: left as it was
+    assert len(list(folder.glob(f"{key}-*.so"))) == 1
 
 
 def test_a_library_reporting_another_key_is_not_trusted(cache, reference):
