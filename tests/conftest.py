@@ -45,6 +45,17 @@ def robot(request, robots):
     return robots[request.param]
 
 
+def have_compiler() -> bool:
+    """True when the compiled backend finds a working C compiler (tests of it are skipped otherwise)."""
+    from scara_sym import compiled
+
+    try:
+        compiled.find_compiler()
+    except compiled.CompileError:
+        return False
+    return True
+
+
 def random_states(robot, count: int, seed: int = 0):
     """(q, qd, qdd) batches: q uniform within the joint limits, qd and qdd standard normal."""
     import numpy as np

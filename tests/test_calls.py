@@ -15,6 +15,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from conftest import have_compiler
 
 import scara_sym
 from scara_sym import compiled
@@ -28,15 +29,9 @@ METHOD_ARGS = {"fk": "q", "link_frames": "q", "jacobian": "q", "mass_matrix": "q
                "forward_dynamics": "q qd qdd", "kinetic_energy": "q qd", "potential_energy": "q"}
 
 
-def _have_compiler() -> bool:
-    try:
-        compiled.find_compiler()
-    except compiled.CompileError:
-        return False
-    return True
 
 
-needs_cc = pytest.mark.skipif(not _have_compiler(), reason="no working C compiler")
+needs_cc = pytest.mark.skipif(not have_compiler(), reason="no working C compiler")
 
 
 @pytest.fixture(scope="module")
@@ -46,7 +41,7 @@ def interp():
 
 @pytest.fixture(scope="module")
 def comp():
-    if not _have_compiler():
+    if not have_compiler():
         pytest.skip("no working C compiler")
     return scara_sym.load(backend="compiled")
 
@@ -148,7 +143,7 @@ def test_a_batch_does_not_change_its_inputs_and_the_buffers_keep_no_pointers(com
 
 @pytest.mark.parametrize("backend", ["interpreted", "compiled"])
 def test_scalars_and_0d_arrays_never_broadcast(backend):
-    if backend == "compiled" and not _have_compiler():
+    if backend == "compiled" and not have_compiler():
         pytest.skip("no working C compiler")
     robot = scara_sym.load(backend=backend)
     for bad in (np.array(0.1), 0.1, np.float64(0.1), np.int64(0), 0):
@@ -164,7 +159,7 @@ def test_scalars_and_0d_arrays_never_broadcast(backend):
 
 @pytest.mark.parametrize("backend", ["interpreted", "compiled"])
 def test_batch_of_one_and_other_inputs(backend):
-    if backend == "compiled" and not _have_compiler():
+    if backend == "compiled" and not have_compiler():
         pytest.skip("no working C compiler")
     robot = scara_sym.load(backend=backend)
     q = np.array([0.3, -0.7, 0.12, 1.1])
@@ -192,7 +187,7 @@ def test_batch_of_one_and_other_inputs(backend):
 
 @pytest.mark.parametrize("backend", ["interpreted", "compiled"])
 def test_non_finite_inputs_are_named(backend):
-    if backend == "compiled" and not _have_compiler():
+    if backend == "compiled" and not have_compiler():
         pytest.skip("no working C compiler")
     robot = scara_sym.load(backend=backend)
     z = np.zeros(4)
@@ -225,7 +220,7 @@ def _custom(backend):
 
 @pytest.mark.parametrize("backend", ["interpreted", "compiled"])
 def test_general_call_matrix_layout_and_non_finite_results(backend):
-    if backend == "compiled" and not _have_compiler():
+    if backend == "compiled" and not have_compiler():
         pytest.skip("no working C compiler")
     f, ff = _custom(compiled.select_backend(backend))
     a, b, c, d = np.array([1.0, 2.0]), np.array([3.0, 4.0]), np.array([2.0, 8.0]), np.array([5.0, 6.0])

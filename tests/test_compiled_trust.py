@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import have_compiler
 
 import scara_sym
 from scara_sym import compiled
@@ -28,15 +29,9 @@ Q = [0.3, -0.7, 0.12, 1.1]
 HEAVIER = 5.0  # kg added to m_4 for "another parameter set"
 
 
-def _have_compiler() -> bool:
-    try:
-        compiled.find_compiler()
-    except compiled.CompileError:
-        return False
-    return True
 
 
-pytestmark = pytest.mark.skipif(not _have_compiler(), reason="no working C compiler")
+pytestmark = pytest.mark.skipif(not have_compiler(), reason="no working C compiler")
 
 # a later run: the default robot's mass matrix through the compiled backend, every warning recorded
 _LATER_RUN = textwrap.dedent("""
