@@ -62,6 +62,15 @@ class Motor:
         return self.max_speed / abs(self.G)
 
 
+#: the one vocabulary of per-joint units, by joint type (every label the toolkit prints comes from here:
+#: Joint.unit(kind), RobotSpec.units(kind))
+UNIT_KINDS = ("position", "velocity", "acceleration", "jerk", "effort", "stiffness", "damping")
+JOINT_UNITS = {
+    "revolute": dict(zip(UNIT_KINDS, ("rad", "rad/s", "rad/s^2", "rad/s^3", "N m", "N m/rad", "N m s/rad"))),
+    "prismatic": dict(zip(UNIT_KINDS, ("m", "m/s", "m/s^2", "m/s^3", "N", "N/m", "N s/m"))),
+}
+
+
 @dataclass(frozen=True)
 class Joint:
     """One joint and the link it moves, with that link's inertial parameters in its D-H frame."""
@@ -82,6 +91,14 @@ class Joint:
     @property
     def letter(self) -> str:
         return "R" if self.type == "revolute" else "P"
+
+    def unit(self, kind: str) -> str:
+        """This joint's SI unit of `kind`: one of UNIT_KINDS ("position", "velocity",
+        "acceleration", "jerk", "effort", "stiffness", "damping"), e.g. "rad/s" or "m/s"."""
+        try:
+            return JOINT_UNITS[self.type][kind]
+        except KeyError:
+            raise KeyError(f"no unit {kind!r} for a {self.type} joint; the kinds are {', '.join(UNIT_KINDS)}") from None
 
     def params(self) -> tuple[float, ...]:
         """This joint's block of the parameter vector, in the order of LINK_PARAMS."""
@@ -110,6 +127,10 @@ class RobotSpec:
     @property
     def joint_types(self) -> str:
         return "".join(j.letter for j in self.joints)
+
+    def units(self, kind: str) -> tuple[str, ...]:
+        """Each joint's unit of `kind` (UNIT_KINDS), e.g. units("effort") -> ("N m", "N m", "N", "N m")."""
+        return tuple(j.unit(kind) for j in self.joints)
 
     def params(self) -> tuple[float, ...]:
         """The parameter vector p: each joint's LINK_PARAMS block, then gravity."""

@@ -392,3 +392,12 @@ def test_a_friction_dominated_joint_within_the_bounds_derives(tmp_path):
     funcs = dict(robot.functions, forward_dynamics=other.functions["forward_dynamics"])
     with pytest.raises(ScaraSymError, match="forward dynamics does not invert inverse dynamics"):
         check_functions(robot.spec, funcs)
+
+
+def test_one_vocabulary_of_joint_units():
+    spec = parse_robot(DEFAULT, "scara_tutorial.toml")
+    assert spec.units("position") == ("rad", "rad", "m", "rad")
+    assert spec.units("effort") == ("N m", "N m", "N", "N m")
+    assert spec.joints[2].unit("velocity") == "m/s" and spec.joints[0].unit("acceleration") == "rad/s^2"
+    with pytest.raises(KeyError, match="the kinds are position"):
+        spec.units("power")
