@@ -40,6 +40,8 @@ import numpy as np
 
 from scara_sym.errors import DerivationError
 
+from . import quantities
+
 #: CasADi CodeGenerator options of the embedded C (prefix set per robot)
 EMBEDDED_OPTIONS = {
     "with_header": False,   # the interface header is ours, with shapes and units
@@ -68,54 +70,36 @@ _UNUSED = "  (void)arg; (void)res; (void)iw; (void)w; (void)mem;\n"
 
 
 # ---------------------------------------------------------------------------------------------
-# documentation of each quantity: purpose, then each argument's meaning and layout
+# documentation of each Function: its row in the table of quantities (derive/quantities.py)
 
-def _units(spec, r: str, p: str) -> str:
-    return ", ".join(f"{j + 1}: {r if t == 'R' else p}" for j, t in enumerate(spec.joint_types))
+def _row(key: str):
+    try:
+        return quantities.quantity(key)
+    except KeyError as e:
+        raise DerivationError(f"the embedded C documents every Function from its row in the table of quantities: "
+                              f"{e.args[0]}") from None
 
 
-def _docs(spec) -> dict:
-    n = spec.n
-    pose = ("4x4 homogeneous pose, column-major T[r + 4*c]: rotation columns T[0..2], T[4..6], T[8..10], "
-            "position x, y, z (m) T[12], T[13], T[14]; T[3] = T[7] = T[11] = 0, T[15] = 1")
-    q = f"joint positions ({_units(spec, 'rad', 'm')})"
-    qd = f"joint velocities ({_units(spec, 'rad/s', 'm/s')})"
-    qdd = f"joint accelerations ({_units(spec, 'rad/s^2', 'm/s^2')})"
-    tau = f"({_units(spec, 'N m', 'N')})"
-    mat = (f"{n}x{n}, column-major X[i + {n}*j] (row i, column j); units kg m^2 between revolute joints, "
-           "kg m between a revolute and a prismatic one, kg between prismatic ones")
-    docs = {
-        "fk": ("Tool pose T = base * T_01 * ... * T_{n-1,n} * tool in the world frame.",
-               {"q": q, "T": pose}),
-        "link_frames": ("World pose of each link frame; T0 is the base frame, Tn the last link's (no tool).",
-                        {"q": q, **{f"T{i}": f"pose of frame {i}, laid out as fk's T" for i in range(n + 1)}}),
-        "jacobian": ("Geometric Jacobian of the tool point in the world frame: [v; omega] = J qd.",
-                     {"q": q, "J": f"6x{n}, column-major J[r + 6*j] (row r, joint j); rows 0-2 linear velocity v "
-                                   "(m/s), rows 3-5 angular velocity omega (rad/s), per unit joint rate"}),
-        "mass_matrix": ("Mass matrix M(q), symmetric positive definite, reflected rotor inertia G^2 Jm on the "
-                        "diagonal.", {"q": q, "M": mat}),
-        "coriolis": ("Coriolis/centrifugal matrix C(q, qd) from the Christoffel symbols (dM/dt - 2C is "
-                     "skew-symmetric); C qd is the velocity torque.",
-                     {"q": q, "qd": qd, "C": f"{n}x{n}, column-major C[i + {n}*j]; C qd in N m | N"}),
-        "gravity_torque": ("Gravity torque G(q) = dV/dq.", {"q": q, "G": "gravity torque " + tau}),
-        "friction_torque": ("Friction torque F(qd) = B G^2 qd + G Tc(sign qd): what the motor adds to overcome "
-                            "friction.", {"qd": qd, "F": "friction torque " + tau}),
-        "inverse_dynamics": ("Inverse dynamics tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd), at the link side of "
-                             "the gearbox.", {"q": q, "qd": qd, "qdd": qdd, "tau": "joint torques/forces " + tau}),
-        "forward_dynamics": ("Forward dynamics qdd = M^-1 (tau - C qd - G - F).",
-                             {"q": q, "qd": qd, "tau": "joint torques/forces " + tau, "qdd": qdd}),
-        "kinetic_energy": ("Kinetic energy 1/2 qd' M(q) qd.", {"q": q, "qd": qd, "KE": "kinetic energy (J)"}),
-        "potential_energy": ("Potential energy V(q) of gravity.", {"q": q, "PE": "potential energy (J)"}),
-        "ik": ("Closed-form inverse kinematics of a SCARA pose, both elbow branches; no joint-limit check "
-               "and angles not wrapped (compare with <name>_qlim).",
-               {"pose": "x, y, z (m) of the tool point and yaw (rad) = atan2(T[1], T[0]) of the tool frame",
-                "q": f"{n}x2, column-major q[i + {n}*k]: column k = elbow branch k (0: elbow angle +acos c, "
-                     f"1: -acos c) ({_units(spec, 'rad', 'm')})",
-                "c": "cosine of the elbow angle before clamping: |c| > 1 means out of reach (the branches are "
-                     "computed with c clamped to [-1, 1])",
-                "r": "distance (m) of the wrist point from the first axis"}),
-    }
-    return docs
+def _purpose(row) -> str:
+    """The header's first lines of a Function: purpose, equation, note."""
+    return row.summary() + (f"; {row.note}" if row.note else "") + "."
+
+
+def _arg_text(arg, name: str, spec) -> str:
+    """An argument's meaning, layout (matrices: column-major) and units, for one Function argument `name`."""
+    units = arg.units(spec)
+    text = arg.doc + (f" ({units})" if units else "")
+    shape = arg.entry_shape(spec.n)
+    if len(shape) == 2:
+        r, c = shape
+        i, j = arg.letters()
+        text = f"{r}x{c}, column-major {name}[{i} + {r}*{j}] (row {i}, column {j}); {text}"
+    return text
+
+
+def _io_docs(row, spec) -> dict[str, str]:
+    """Argument name -> its documentation, for every input and output of a row."""
+    return {nm: _arg_text(a, nm, spec) for a in (*row.inputs, *row.outputs) for nm in a.names(spec.n)}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -298,7 +282,7 @@ def _prototypes(code: str) -> str:
     return "".join(f"{ret.strip()} {fname}({params});\n" for ret, fname, params in found)
 
 
-def _header(entries, name, spec, banner, docs, avoid_stack) -> str:
+def _header(entries, name, spec, banner, avoid_stack) -> str:
     N, real, int_ = name.upper(), f"{name.upper()}_REAL", f"{name.upper()}_INT"
     kept = "kept in the work vector w" if avoid_stack else "locals of each function (registers or stack)"
     out = [banner]
@@ -347,18 +331,21 @@ extern "C" {{
 #define {N}_JOINT_TYPES "{spec.joint_types}"
 #define {N}_ROBOT_SHA256 "{spec.text_sha256}"
 
-/* Joint limits [joint][0: lower, 1: upper] ({_units(spec, 'rad', 'm')}) */
+/* Joint limits [joint][0: lower, 1: upper] ({quantities.joint_units(spec, 'position')}) */
 extern const {real} {name}_qlim[{spec.n}][2];
 
 """)
     for e in entries:
-        purpose, io = docs.get(e.key, (f"CasADi Function {e.key}.", {}))
-        purpose = purpose.replace("<name>", name)
+        row = _row(e.key)
+        purpose, io = _purpose(row), _io_docs(row, spec)
         lines = [f"/* ---- {e.cname} " + "-" * max(4, 90 - len(e.cname))]
         lines += textwrap.wrap(purpose, 100, initial_indent="   ", subsequent_indent="   ")
         for label, group in (("in ", e.inputs), ("out", e.outputs)):
             for nm, r, c in group:
-                text = f"{label} {nm}[{r * c}]: {io.get(nm, f'{r}x{c}, column-major')}"
+                if nm not in io:
+                    raise DerivationError(f"{e.key}: its {label.strip()}put {nm!r} is not in its row of the table of "
+                                          f"quantities (derive/quantities.py: {', '.join(io)})")
+                text = f"{label} {nm}[{r * c}]: {io[nm]}"
                 lines += textwrap.wrap(text, 100, initial_indent="   ", subsequent_indent="         ")
         sz = e.sizes
         where = "in w" if avoid_stack else "as locals"
@@ -652,9 +639,8 @@ def write_embedded_c(funcs: dict, folder: str | Path, name: str, header_comment:
     banner = c_comment(header_comment)
     code = _casadi_code(entries, name, avoid_stack)
     tv = make_test_vectors({e.key: e.f for e in entries}, spec, count=count, seed=seed)
-    docs = _docs(spec)
     files = {
-        f"{name}_embedded.h": _header(entries, name, spec, banner, docs, avoid_stack),
+        f"{name}_embedded.h": _header(entries, name, spec, banner, avoid_stack),
         f"{name}_embedded.c": _source(entries, name, spec, banner, code),
         f"{name}_test_vectors.h": _vectors_header(entries, name, banner, tv),
         f"{name}_selftest.c": _selftest(entries, name, banner, tv),

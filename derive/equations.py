@@ -15,6 +15,7 @@ import re
 
 import sympy as sp
 
+from . import quantities
 from .kinematics import _rx, _rz, _tx, _tz, tidy
 from .python_writer import safe_command, safe_name
 
@@ -74,6 +75,36 @@ def latex_names(d) -> dict:
     return names
 
 
+def _heading(name: str) -> list[str]:
+    """A quantity's section: its title from the table of quantities, then its purpose and equation."""
+    q = quantities.quantity(name)
+    return [f"## {q.title}", "", f"{markdown_text(q.doc)}: `{q.formula}`.", ""]
+
+
+def functions_section(d) -> list[str]:
+    """The Functions the derivation produced, one line each from the table of quantities."""
+    n = d.spec.n
+    L = ["## Functions", "", "Every quantity is a CasADi Function of that name (and a parametric one, name + "
+         f"`{quantities.PARAMETRIC_SUFFIX}`, with the parameter vector p as last input); shapes for n = {n}.", "",
+         "| Function | inputs | outputs | what |", "|---|---|---|---|"]
+
+    def args(group):
+        out = []
+        for a in group:
+            names, shape = a.names(n), _shape_text(a.entry_shape(n))
+            out.append(f"`{names[0]}` ... `{names[-1]}` {shape} each" if a.split else f"`{a.name}` {shape}")
+        return ", ".join(out)
+
+    for q in quantities.rows(closed_form_ik=d.ik is not None):
+        formula = q.formula.replace("|", "\\|")  # a table cell: GitHub reads \| as | even in code
+        L.append(f"| `{q.name}` | {args(q.inputs)} | {args(q.outputs)} | {markdown_text(q.doc)}: `{formula}` |")
+    return L + [""]
+
+
+def _shape_text(shape: tuple) -> str:
+    return "scalar" if not shape else " x ".join(str(k) for k in shape)
+
+
 def equations_markdown(d, command: str) -> str:
     spec, sym, dyn, kin = d.spec, d.sym, d.dyn, d.kin
     names = latex_names(d)
@@ -89,6 +120,7 @@ def equations_markdown(d, command: str) -> str:
          "Every formula below is what the generated Functions compute; the derivation writes this file. "
          "Conventions: SI units, joint variables $q_i$; revolute $\\theta_i = q_i + \\text{offset}_i$, "
          "prismatic $d_i = q_i + \\text{offset}_i$; inertia about the centre of mass in the link frame.", ""]
+    L += functions_section(d)
 
     L += ["## D-H table", ""]
     if spec.convention == "modified":
@@ -112,13 +144,13 @@ def equations_markdown(d, command: str) -> str:
         T = T.applyfunc(tidy)
         rel = "".join({"Rx": r"R_x", "Rz": r"R_z", "Tx": r"T_x", "Tz": r"T_z"}[k] + f"({tex(v)})" for k, v in steps)
         L += [f"$$T_{{{i}{i + 1}}} = {rel} = {tex(T)}$$", ""]
-    L += ["## Tool pose", "", f"$$T = \\text{{base}}\\,T_{{01}}\\cdots T_{{{spec.n - 1}{spec.n}}}\\,\\text{{tool}} = "
+    L += _heading("fk") + [f"$$T = \\text{{base}}\\,T_{{01}}\\cdots T_{{{spec.n - 1}{spec.n}}}\\,\\text{{tool}} = "
           f"{tex(kin.tool_pose)}$$", ""]
-    L += ["## Geometric Jacobian", "", "Rows $[v; \\omega]$ of the tool point, world frame: "
+    L += _heading("jacobian") + ["Rows $[v; \\omega]$ of the tool point, world frame: "
           "revolute column $[z_j \\times (p - o_j);\\ z_j]$, prismatic $[z_j;\\ 0]$.", "",
           f"$$J(q) = {tex(kin.jacobian)}$$", ""]
 
-    L += ["## Mass matrix", "",
+    L += _heading("mass_matrix") + [
           "$M(q) = \\sum_i m_i J_{v,i}^T J_{v,i} + J_{\\omega,i}^T I_i J_{\\omega,i} + \\operatorname{diag}(G_i^2 J_{m,i})$, "
           "with each link's Jacobians in its own frame. With this robot's numbers (parameters that are zero "
           "in its file set to zero):", ""]
@@ -138,7 +170,7 @@ def equations_markdown(d, command: str) -> str:
                 L.append(f"$$M_{{{r + 1}{c + 1}}} = {tex(dyn.M[r, c])}$$")
     L += ["", "</details>", ""]
 
-    L += ["## Coriolis and centrifugal terms", "",
+    L += _heading("coriolis") + [
           "$C_{kj} = \\sum_i \\Gamma_{kij} \\dot q_i$, $\\Gamma_{kij} = \\tfrac12 (\\partial_{q_i} M_{kj} + "
           "\\partial_{q_j} M_{ki} - \\partial_{q_k} M_{ij})$, so $\\dot M - 2C$ is skew-symmetric "
           "(checked symbolically before writing). With this robot's numbers:", ""]
@@ -147,16 +179,19 @@ def equations_markdown(d, command: str) -> str:
             e = special(dyn.C[r, c])
             if e != 0:
                 L.append(f"$$C_{{{r + 1}{c + 1}}} = {tex(e)}$$")
-    L += ["", "## Gravity", "", "$V(q) = -\\sum_i m_i\\, g \\cdot p_{c,i}(q)$ (zero at the world origin), "
+    L += [""] + _heading("gravity_torque")
+    L += ["$V(q) = -\\sum_i m_i\\, g \\cdot p_{c,i}(q)$ (zero at the world origin), "
           "$G(q) = \\partial V / \\partial q$. With this robot's numbers:", ""]
     L.append(f"$$V = {tex(special(dyn.potential))}$$")
     for r in range(n):
         L.append(f"$$G_{{{r + 1}}} = {tex(special(dyn.G[r]))}$$")
-    L += ["", "## Friction", "", "Motor friction referred to the link side: viscous $B G^2 \\dot q$ and Coulomb "
+    L += [""] + _heading("friction_torque")
+    L += ["Motor friction referred to the link side: viscous $B G^2 \\dot q$ and Coulomb "
           "$|G|\\,T_c^{\\pm}$ selected by the sign of $\\dot q$ ($[x>0]$ is 1 when true, else 0):", ""]
     for r in range(n):
         L.append(f"$$F_{{{r + 1}}} = {tex(dyn.F[r])}$$")
-    L += ["", "## Kinetic energy", "", "$T = \\tfrac12 \\dot q^T M \\dot q$ (rotors included). With this robot's numbers:",
+    L += [""] + _heading("kinetic_energy")
+    L += ["$T = \\tfrac12 \\dot q^T M \\dot q$ (rotors included). With this robot's numbers:",
           "", f"$$T = {tex(special(dyn.kinetic))}$$", ""]
     L += _ik_section(d, tex)
     L += ["## Parameter values", "", "| parameter | value |", "|---|---|"]
@@ -168,11 +203,12 @@ def equations_markdown(d, command: str) -> str:
 def _ik_section(d, tex) -> list[str]:
     ik = d.ik
     if ik is None:
-        return ["## Inverse kinematics", "", "Not a SCARA-family chain (four joints, three revolute and one "
+        return [f"## {quantities.quantity('ik').title}", "",
+                "Not a SCARA-family chain (four joints, three revolute and one "
                 "prismatic, every axis vertical): no closed form; the numerical solver serves it.", ""]
     x, y, z, yaw = ik.pose
     jn = lambda j: f"q_{{{j + 1}}}"  # noqa: E731
-    L = ["## Inverse kinematics (closed form)", "",
+    L = _heading("ik") + [
          f"A SCARA-family chain ({ik.order}): joints {', '.join(f'${jn(j)}$' for j in ik.arm)} revolute about "
          f"vertical axes (signs {list(ik.signs[:3])}), ${jn(ik.prismatic)}$ the vertical stroke (sign {ik.signs[3]}). "
          "The derivation showed from the frames that the wrist axis moves as a planar two-link arm:", "",

@@ -1,10 +1,12 @@
 """The fixed part of every generated Python module: helpers and the Function factory.
 
-Kept as text so the generated module stands alone (casadi and math only) and can be read,
-copied or imported without scara-sym.
+A module is written as: constants and builders, RUNTIME_HELPERS, SIGNATURES (from the table of
+quantities: python_writer.signatures_source), RUNTIME_FACTORY. Kept as text so the generated
+module stands alone (casadi and math only) and can be read, copied or imported without scara-sym.
 """
 
-RUNTIME = '''
+#: before SIGNATURES: the helpers of the builders
+RUNTIME_HELPERS = '''
 
 def _matrix(rows):
     """Dense SX matrix from nested lists of SX expressions or numbers."""
@@ -40,26 +42,10 @@ def _solve_spd(M, b):
     return ca.vertcat(*x)
 
 
-#: name -> (inputs, outputs, builder, documentation)
-SIGNATURES = {
-    "fk": (["q"], ["T"], "fk", "tool pose T = base T_01 ... T_{n-1,n} tool, 4x4"),
-    "link_frames": (["q"], ["T%d" % i for i in range(N + 1)], "link_frames",
-                    "world pose of each link frame 0..n (frame 0: the base), 4x4 each"),
-    "jacobian": (["q"], ["J"], "jacobian", "geometric Jacobian of the tool point, rows [v; omega], world frame, 6 x n"),
-    "mass_matrix": (["q"], ["M"], "mass_matrix", "joint-space inertia M(q), rotor inertia G^2 Jm included, n x n"),
-    "coriolis": (["q", "qd"], ["C"], "coriolis", "Coriolis/centrifugal matrix C(q, qd) from the Christoffel symbols, n x n"),
-    "gravity_torque": (["q"], ["G"], "gravity_torque", "gravity torque G(q) = dV/dq, n"),
-    "friction_torque": (["qd"], ["F"], "friction_torque", "friction torque F(qd) = B G^2 qd + |G| Tc(sign qd), n"),
-    "inverse_dynamics": (["q", "qd", "qdd"], ["tau"], "inverse_dynamics", "tau = M qdd + C qd + G + F, n"),
-    "forward_dynamics": (["q", "qd", "tau"], ["qdd"], None, "qdd = M^-1 (tau - C qd - G - F) by LDL^T, n"),
-    "kinetic_energy": (["q", "qd"], ["KE"], "kinetic_energy", "kinetic energy qd^T M qd / 2 (rotors included), J"),
-    "potential_energy": (["q"], ["PE"], "potential_energy", "potential energy -sum m g . p_c (zero at the world origin), J"),
-}
-if IK_GEOMETRY is not None:
-    SIGNATURES["ik"] = (["pose"], ["q", "c", "r"], "ik",
-                        "closed-form IK of pose (x, y, z, yaw): q (n x 2, the two elbow branches), "
-                        "c = cos(elbow) before clamping (|c| > 1: out of reach), r = wrist radius in the plane")
+'''
 
+#: after SIGNATURES (written per robot from the table of quantities, derive/quantities.py): the factory
+RUNTIME_FACTORY = '''
 
 def _build(p, parametric):
     q, qd, qdd, tau = (ca.SX.sym(s, N) for s in ("q", "qd", "qdd", "tau"))

@@ -36,14 +36,15 @@ import sympy as sp
 
 from scara_sym.errors import DerivationError, GeneratedCodeError
 
+from . import quantities
 from .canonical import reduce_trig
 from .dynamics import Dynamics, derive_dynamics
 from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
 from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
-from .module_template import RUNTIME
+from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
-                            safe_name)
+                            safe_name, signatures_source)
 from .robot_file import RobotSpec, read_robot
 
 VERSION = "0.1.0"
@@ -61,30 +62,58 @@ class Derivation:
     ik: ScaraIK | None
     seconds: float
 
-    @property
-    def builders(self) -> list[Builder]:
+    def closed_forms(self) -> dict[str, list[sp.Matrix]]:
+        """The closed form of each quantity, keyed by its name in the table (derive/quantities.py):
+        one matrix per Function output of its row (a split output: one per entry)."""
         k, d, n = self.kin, self.dyn, self.spec.n
-        frames = k.world_frames()
-        out = [
-            Builder("fk", "Tool pose, 4x4.", ["q"], [("T", k.tool_pose)]),
-            Builder("link_frames", "World pose of link frames 0..n.", ["q"], [(f"T{i}", frames[i]) for i in range(n + 1)]),
-            Builder("jacobian", "Geometric Jacobian [v; omega] of the tool point, world frame.", ["q"],
-                    [("J", k.jacobian)]),
-            Builder("mass_matrix", "M(q).", ["q"], [("M", d.M)]),
-            Builder("coriolis", "C(q, qd).", ["q", "qd"], [("C", d.C)]),
-            Builder("gravity_torque", "G(q).", ["q"], [("G", d.G)]),
-            Builder("friction_torque", "F(qd).", ["qd"], [("F", d.F)]),
-            Builder("inverse_dynamics", "tau = M qdd + C qd + G + F.", ["q", "qd", "qdd"], [("tau", d.tau)]),
-            Builder("kinetic_energy", "Kinetic energy.", ["q", "qd"], [("KE", sp.Matrix([[d.kinetic]]))]),
-            Builder("potential_energy", "Potential energy.", ["q"], [("PE", sp.Matrix([[d.potential]]))]),
-        ]
+        out = {
+            "fk": [k.tool_pose],
+            "link_frames": list(k.world_frames()[:n + 1]),
+            "jacobian": [k.jacobian],
+            "mass_matrix": [d.M],
+            "coriolis": [d.C],
+            "gravity_torque": [d.G],
+            "friction_torque": [d.F],
+            "inverse_dynamics": [d.tau],
+            "kinetic_energy": [sp.Matrix([[d.kinetic]])],
+            "potential_energy": [sp.Matrix([[d.potential]])],
+        }
         if self.ik is not None:
             ik = self.ik
-            out.append(Builder("ik", "Closed-form IK of (x, y, z, yaw): both elbow branches, cos(elbow), wrist radius.",
-                               ["pose"], [("q", ik.solutions[0].row_join(ik.solutions[1])),
-                                          ("c", sp.Matrix([[ik.cos_elbow]])), ("r", sp.Matrix([[ik.radius]]))],
-                               collect=False))
+            out["ik"] = [ik.solutions[0].row_join(ik.solutions[1]), sp.Matrix([[ik.cos_elbow]]),
+                         sp.Matrix([[ik.radius]])]
         return out
+
+    @property
+    def builders(self) -> list[Builder]:
+        """One Builder per row of the table that has one (derive/quantities.py), in table order, its
+        inputs, output names and docstring from the row. A row without a closed form, a closed form
+        without a row, or a matrix of another shape than the row's is a DerivationError."""
+        n = self.spec.n
+        forms = self.closed_forms()
+        table = [q for q in quantities.rows(closed_form_ik=self.ik is not None) if q.builder]
+        missing = [q.name for q in table if q.name not in forms]
+        extra = sorted(set(forms) - {q.name for q in table})
+        if missing or extra:
+            raise DerivationError(f"{self.spec.name}: the closed forms and the table of quantities "
+                                  f"(derive/quantities.py) disagree: rows without a closed form {missing}, closed "
+                                  f"forms without a row {extra}")
+        out = []
+        for q in table:
+            names = q.output_names(n)
+            shapes = [a.casadi_shape(n) for a in q.outputs for _ in a.names(n)]
+            mats = forms[q.name]
+            got = [m.shape for m in mats]
+            if got != shapes:
+                raise DerivationError(f"{self.spec.name}: the closed form of {q.name} has outputs of shapes {got}, "
+                                      f"its row in derive/quantities.py {dict(zip(names, shapes))}")
+            out.append(Builder(q.name, q.summary(), [a.name for a in q.inputs], list(zip(names, mats)),
+                               collect=q.name not in _NOT_TRIG_POLYNOMIALS))
+        return out
+
+
+#: closed forms that are not polynomials in sin/cos (arccos, square roots): not grouped by trig factor
+_NOT_TRIG_POLYNOMIALS = ("ik",)
 
 
 def _progress_default(msg: str) -> None:
@@ -241,7 +270,9 @@ def module_source(d: Derivation, command: str) -> str:
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
         out.append("\n\n" + builder_source(b, printer, unpack, param_index, group_index))
-    out.append(RUNTIME)
+    out.append(RUNTIME_HELPERS)
+    out.append(signatures_source(quantities.rows(closed_form_ik=d.ik is not None), spec.n))
+    out.append(RUNTIME_FACTORY)
     return "".join(out)
 
 

@@ -13,7 +13,9 @@ HTML comment early.
 """
 from __future__ import annotations
 
+import json
 import re
+import textwrap
 from pathlib import PurePath
 
 import sympy as sp
@@ -162,6 +164,23 @@ class Builder:
         self.collect = collect  # group by trigonometric factors (pays for polynomial closed forms, not for IK)
 
 
+def signatures_source(table, n: int) -> str:
+    """SIGNATURES of a generated module from the rows of the table of quantities (derive/quantities.py):
+    name -> (inputs, outputs, builder, documentation); builder None where the module composes the
+    Function from others (forward dynamics)."""
+    lines = ["#: name -> (inputs, outputs, builder, documentation), from scara-sym's table of quantities",
+             "SIGNATURES = {"]
+    for q in table:
+        head = f"    {json.dumps(q.name)}: ({json.dumps([a.name for a in q.inputs])}, {json.dumps(q.output_names(n))}, "
+        lines.append(head + (json.dumps(q.name) if q.builder else "None") + ",")
+        indent = " " * (len(json.dumps(q.name)) + 7)
+        pieces = textwrap.wrap(q.summary(), 100 - len(indent), break_long_words=False, drop_whitespace=False)
+        lines += [indent + json.dumps(piece) for piece in pieces]
+        lines[-1] += "),"
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
 def builder_source(b: Builder, printer: CasadiPrinter, unpack: dict[str, list[sp.Symbol]],
                    param_index: dict[sp.Symbol, int], group_index: dict[sp.Symbol, int],
                    collect: bool = True) -> str:
@@ -179,7 +198,8 @@ def builder_source(b: Builder, printer: CasadiPrinter, unpack: dict[str, list[sp
         used |= e.free_symbols
     for e in reduced:
         used |= e.free_symbols
-    lines = [f"def _{b.name}({', '.join(b.inputs)}, p, k):", f'    """{b.doc}"""']
+    doc = textwrap.fill(b.doc, 100, initial_indent='    """', subsequent_indent="    ", break_long_words=False)
+    lines = [f"def _{b.name}({', '.join(b.inputs)}, p, k):", doc + '"""']
     for arg, syms in unpack.items():
         if arg not in b.inputs:
             continue

@@ -90,24 +90,18 @@ def read_generated(folder: str | Path) -> tuple[RobotSpec, types.ModuleType, dic
     return spec, mod, manifest
 
 
-_METHODS = ("fk", "link_frames", "jacobian", "mass_matrix", "coriolis", "gravity_torque", "friction_torque",
-            "inverse_dynamics", "forward_dynamics", "kinetic_energy", "potential_energy")
+# the table of quantities (plain Python, no sympy): which Functions the methods wrap, what they return
+from .derive import quantities  # noqa: E402  (kept out of the import block above, which moves with the spec)
+
+#: the Functions a Robot method of the same name wraps (quantities.methods())
+_METHODS = tuple(q.name for q in quantities.methods())
 
 
 def _method_shapes(name: str, n: int) -> list[tuple[int, ...]]:
-    """The numpy shape of each output of a method for one configuration, for every n (a 1x1 CasADi
-    result of a one-joint robot is still M (1, 1), J (6, 1), tau (1,)); energies are floats."""
-    if name == "fk":
-        return [(4, 4)]
-    if name == "link_frames":
-        return [(4, 4)] * (n + 1)
-    if name == "jacobian":
-        return [(6, n)]
-    if name in ("mass_matrix", "coriolis"):
-        return [(n, n)]
-    if name in ("kinetic_energy", "potential_energy"):
-        return [()]
-    return [(n,)]  # torques and accelerations
+    """The numpy shape of each output of a method for one configuration, from its row's shape rules
+    (quantities.Quantity.output_shapes): for every n, so a 1x1 CasADi result of a one-joint robot is
+    still M (1, 1), J (6, 1), tau (1,); energies are floats."""
+    return quantities.quantity(name).output_shapes(n)
 
 
 class Robot:
@@ -267,21 +261,23 @@ class Robot:
         return self._fast["fk"](q)
 
     def link_frames(self, q) -> np.ndarray:
-        """World pose of every link frame 0..n: (n+1, 4, 4), or (N, n+1, 4, 4)."""
+        """World pose of every link frame 0..n, T_i(q) = base T_01 ... T_{i-1,i}: (n+1, 4, 4), or (N, n+1, 4, 4)."""
         out = self._fast["link_frames"](q)
         return np.stack(out, axis=-3)
 
     def jacobian(self, q) -> np.ndarray:
-        """Geometric Jacobian of the tool point, rows [v; omega], world frame: (6, n) or (N, 6, n)."""
+        """Geometric Jacobian of the tool point, world frame, [v; omega] = J(q) qd: (6, n) or (N, 6, n)."""
         return self._fast["jacobian"](q)
 
     # -- dynamics ---------------------------------------------------------------------------------
     def mass_matrix(self, q) -> np.ndarray:
-        """Joint-space inertia M(q) with rotor inertia G^2 Jm: (n, n) or (N, n, n) [kg m^2, kg]."""
+        """Joint-space inertia M(q) = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm), rotor inertia
+        included: (n, n) or (N, n, n) [kg m^2, kg]."""
         return self._fast["mass_matrix"](q)
 
     def coriolis(self, q, qd) -> np.ndarray:
-        """Coriolis/centrifugal matrix C(q, qd) (Christoffel symbols of M): (n, n) or (N, n, n)."""
+        """Coriolis/centrifugal matrix from the Christoffel symbols of M, C(q, qd)_kj = sum_i Gamma_kij qd_i:
+        (n, n) or (N, n, n)."""
         return self._fast["coriolis"](q, qd)
 
     def gravity_torque(self, q) -> np.ndarray:
@@ -301,11 +297,11 @@ class Robot:
         return self._fast["forward_dynamics"](q, qd, tau)
 
     def kinetic_energy(self, q, qd):
-        """qd^T M qd / 2, rotors included [J]: a float, or (N,)."""
+        """KE = qd^T M qd / 2, rotors included [J]: a float, or (N,)."""
         return self._fast["kinetic_energy"](q, qd)
 
     def potential_energy(self, q):
-        """-sum_i m_i g . p_ci, zero at the world origin [J]: a float, or (N,)."""
+        """PE = -sum_i m_i g . p_ci, zero at the world origin [J]: a float, or (N,)."""
         return self._fast["potential_energy"](q)
 
     # -- simulation -------------------------------------------------------------------------------

@@ -226,7 +226,7 @@ IK_GEOMETRY = {
 
 
 def _fk(q, p, k):
-    """Tool pose, 4x4."""
+    """Tool pose in the world frame: T(q) = base T_01 ... T_{n-1,n} tool"""
     q1 = q[0]
     q2 = q[1]
     q3 = q[2]
@@ -241,7 +241,8 @@ def _fk(q, p, k):
 
 
 def _link_frames(q, p, k):
-    """World pose of link frames 0..n."""
+    """World pose of each link frame 0..n (0: the base, n: the last link, no tool): T_i(q) = base
+    T_01 ... T_{i-1,i}"""
     q1 = q[0]
     q2 = q[1]
     q3 = q[2]
@@ -270,7 +271,7 @@ def _link_frames(q, p, k):
 
 
 def _jacobian(q, p, k):
-    """Geometric Jacobian [v; omega] of the tool point, world frame."""
+    """Geometric Jacobian of the tool point in the world frame: [v; omega] = J(q) qd"""
     q1 = q[0]
     q2 = q[1]
     x0 = q1 + q2
@@ -282,7 +283,8 @@ def _jacobian(q, p, k):
 
 
 def _mass_matrix(q, p, k):
-    """M(q)."""
+    """Joint-space inertia, symmetric positive definite, rotor inertia included: M(q) = sum_i m_i
+    Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm)"""
     q2 = q[1]
     q4 = q[3]
     m_4 = p[45]
@@ -322,7 +324,8 @@ def _mass_matrix(q, p, k):
 
 
 def _coriolis(q, qd, p, k):
-    """C(q, qd)."""
+    """Coriolis/centrifugal matrix from the Christoffel symbols of M: C(q, qd)_kj = sum_i Gamma_kij
+    qd_i"""
     q2 = q[1]
     q4 = q[3]
     qd1 = qd[0]
@@ -376,7 +379,7 @@ def _coriolis(q, qd, p, k):
 
 
 def _gravity_torque(q, p, k):
-    """G(q)."""
+    """Gravity torque: G(q) = dV/dq"""
     q1 = q[0]
     q2 = q[1]
     q4 = q[3]
@@ -397,7 +400,7 @@ def _gravity_torque(q, p, k):
 
 
 def _friction_torque(qd, p, k):
-    """F(qd)."""
+    """Friction torque the motor adds, at the link side: F(qd) = B G^2 qd + |G| Tc(sign qd)"""
     qd1 = qd[0]
     qd2 = qd[1]
     qd3 = qd[2]
@@ -424,7 +427,7 @@ def _friction_torque(qd, p, k):
 
 
 def _inverse_dynamics(q, qd, qdd, p, k):
-    """tau = M qdd + C qd + G + F."""
+    """Inverse dynamics at the link side of the gearbox: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd)"""
     q1 = q[0]
     q2 = q[1]
     q4 = q[3]
@@ -515,7 +518,7 @@ def _inverse_dynamics(q, qd, qdd, p, k):
 
 
 def _kinetic_energy(q, qd, p, k):
-    """Kinetic energy."""
+    """Kinetic energy, rotors included: KE = qd^T M qd / 2"""
     q2 = q[1]
     q4 = q[3]
     qd1 = qd[0]
@@ -560,7 +563,7 @@ def _kinetic_energy(q, qd, p, k):
 
 
 def _potential_energy(q, p, k):
-    """Potential energy."""
+    """Potential energy of gravity, zero at the world origin: PE = -sum_i m_i g . p_ci"""
     q1 = q[0]
     q2 = q[1]
     q3 = q[2]
@@ -581,7 +584,8 @@ def _potential_energy(q, p, k):
 
 
 def _ik(pose, p, k):
-    """Closed-form IK of (x, y, z, yaw): both elbow branches, cos(elbow), wrist radius."""
+    """Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - l1^2 -
+    l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)"""
     x = pose[0]
     y = pose[1]
     z = pose[2]
@@ -640,25 +644,41 @@ def _solve_spd(M, b):
     return ca.vertcat(*x)
 
 
-#: name -> (inputs, outputs, builder, documentation)
+#: name -> (inputs, outputs, builder, documentation), from scara-sym's table of quantities
 SIGNATURES = {
-    "fk": (["q"], ["T"], "fk", "tool pose T = base T_01 ... T_{n-1,n} tool, 4x4"),
-    "link_frames": (["q"], ["T%d" % i for i in range(N + 1)], "link_frames",
-                    "world pose of each link frame 0..n (frame 0: the base), 4x4 each"),
-    "jacobian": (["q"], ["J"], "jacobian", "geometric Jacobian of the tool point, rows [v; omega], world frame, 6 x n"),
-    "mass_matrix": (["q"], ["M"], "mass_matrix", "joint-space inertia M(q), rotor inertia G^2 Jm included, n x n"),
-    "coriolis": (["q", "qd"], ["C"], "coriolis", "Coriolis/centrifugal matrix C(q, qd) from the Christoffel symbols, n x n"),
-    "gravity_torque": (["q"], ["G"], "gravity_torque", "gravity torque G(q) = dV/dq, n"),
-    "friction_torque": (["qd"], ["F"], "friction_torque", "friction torque F(qd) = B G^2 qd + |G| Tc(sign qd), n"),
-    "inverse_dynamics": (["q", "qd", "qdd"], ["tau"], "inverse_dynamics", "tau = M qdd + C qd + G + F, n"),
-    "forward_dynamics": (["q", "qd", "tau"], ["qdd"], None, "qdd = M^-1 (tau - C qd - G - F) by LDL^T, n"),
-    "kinetic_energy": (["q", "qd"], ["KE"], "kinetic_energy", "kinetic energy qd^T M qd / 2 (rotors included), J"),
-    "potential_energy": (["q"], ["PE"], "potential_energy", "potential energy -sum m g . p_c (zero at the world origin), J"),
+    "fk": (["q"], ["T"], "fk",
+           "Tool pose in the world frame: T(q) = base T_01 ... T_{n-1,n} tool"),
+    "link_frames": (["q"], ["T0", "T1", "T2", "T3", "T4"], "link_frames",
+                    "World pose of each link frame 0..n (0: the base, n: the last link, no tool): "
+                    "T_i(q) = base T_01 ... T_{i-1,i}"),
+    "jacobian": (["q"], ["J"], "jacobian",
+                 "Geometric Jacobian of the tool point in the world frame: [v; omega] = J(q) qd"),
+    "mass_matrix": (["q"], ["M"], "mass_matrix",
+                    "Joint-space inertia, symmetric positive definite, rotor inertia included: M(q) ="
+                    " sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm)"),
+    "coriolis": (["q", "qd"], ["C"], "coriolis",
+                 "Coriolis/centrifugal matrix from the Christoffel symbols of M: C(q, qd)_kj = sum_i "
+                 "Gamma_kij qd_i"),
+    "gravity_torque": (["q"], ["G"], "gravity_torque",
+                       "Gravity torque: G(q) = dV/dq"),
+    "friction_torque": (["qd"], ["F"], "friction_torque",
+                        "Friction torque the motor adds, at the link side: F(qd) = B G^2 qd + |G| "
+                        "Tc(sign qd)"),
+    "inverse_dynamics": (["q", "qd", "qdd"], ["tau"], "inverse_dynamics",
+                         "Inverse dynamics at the link side of the gearbox: tau = M(q) qdd + C(q, qd)"
+                         " qd + G(q) + F(qd)"),
+    "forward_dynamics": (["q", "qd", "tau"], ["qdd"], None,
+                         "Forward dynamics, by an LDL^T factorisation of M (no inverse formed): qdd ="
+                         " M^-1 (tau - C qd - G - F)"),
+    "kinetic_energy": (["q", "qd"], ["KE"], "kinetic_energy",
+                       "Kinetic energy, rotors included: KE = qd^T M qd / 2"),
+    "potential_energy": (["q"], ["PE"], "potential_energy",
+                         "Potential energy of gravity, zero at the world origin: PE = -sum_i m_i g . "
+                         "p_ci"),
+    "ik": (["pose"], ["q", "c", "r"], "ik",
+           "Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - "
+           "l1^2 - l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)"),
 }
-if IK_GEOMETRY is not None:
-    SIGNATURES["ik"] = (["pose"], ["q", "c", "r"], "ik",
-                        "closed-form IK of pose (x, y, z, yaw): q (n x 2, the two elbow branches), "
-                        "c = cos(elbow) before clamping (|c| > 1: out of reach), r = wrist radius in the plane")
 
 
 def _build(p, parametric):

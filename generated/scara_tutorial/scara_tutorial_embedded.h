@@ -49,10 +49,11 @@ extern "C" {
 extern const SCARA_TUTORIAL_REAL scara_tutorial_qlim[4][2];
 
 /* ---- scara_tutorial_fk -------------------------------------------------------------------------
-   Tool pose T = base * T_01 * ... * T_{n-1,n} * tool in the world frame.
+   Tool pose in the world frame: T(q) = base T_01 ... T_{n-1,n} tool.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
-   out T[16]: 4x4 homogeneous pose, column-major T[r + 4*c]: rotation columns T[0..2], T[4..6],
-         T[8..10], position x, y, z (m) T[12], T[13], T[14]; T[3] = T[7] = T[11] = 0, T[15] = 1
+   out T[16]: 4x4, column-major T[r + 4*c] (row r, column c); homogeneous pose, T[3] = T[7] = T[11]
+         = 0, T[15] = 1: rotation columns T[0..2], T[4..6], T[8..10], position x, y, z T[12], T[13],
+         T[14] (m)
    work: 0 ints, 0 reals; 7 intermediate values as locals; 41 CasADi instructions */
 #define SCARA_TUTORIAL_FK_SZ_ARG 1
 #define SCARA_TUTORIAL_FK_SZ_RES 1
@@ -64,13 +65,19 @@ int scara_tutorial_fk(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL **res
 int scara_tutorial_fk_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_link_frames ----------------------------------------------------------------
-   World pose of each link frame; T0 is the base frame, Tn the last link's (no tool).
+   World pose of each link frame 0..n (0: the base, n: the last link, no tool): T_i(q) = base T_01
+   ... T_{i-1,i}.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
-   out T0[16]: pose of frame 0, laid out as fk's T
-   out T1[16]: pose of frame 1, laid out as fk's T
-   out T2[16]: pose of frame 2, laid out as fk's T
-   out T3[16]: pose of frame 3, laid out as fk's T
-   out T4[16]: pose of frame 4, laid out as fk's T
+   out T0[16]: 4x4, column-major T0[r + 4*c] (row r, column c); pose of link frame i (T0: the base),
+         laid out as fk's T (m)
+   out T1[16]: 4x4, column-major T1[r + 4*c] (row r, column c); pose of link frame i (T0: the base),
+         laid out as fk's T (m)
+   out T2[16]: 4x4, column-major T2[r + 4*c] (row r, column c); pose of link frame i (T0: the base),
+         laid out as fk's T (m)
+   out T3[16]: 4x4, column-major T3[r + 4*c] (row r, column c); pose of link frame i (T0: the base),
+         laid out as fk's T (m)
+   out T4[16]: 4x4, column-major T4[r + 4*c] (row r, column c); pose of link frame i (T0: the base),
+         laid out as fk's T (m)
    work: 0 ints, 0 reals; 10 intermediate values as locals; 109 CasADi instructions */
 #define SCARA_TUTORIAL_LINK_FRAMES_SZ_ARG 1
 #define SCARA_TUTORIAL_LINK_FRAMES_SZ_RES 5
@@ -82,9 +89,9 @@ int scara_tutorial_link_frames(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_R
 int scara_tutorial_link_frames_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_jacobian -------------------------------------------------------------------
-   Geometric Jacobian of the tool point in the world frame: [v; omega] = J qd.
+   Geometric Jacobian of the tool point in the world frame: [v; omega] = J(q) qd.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
-   out J[24]: 6x4, column-major J[r + 6*j] (row r, joint j); rows 0-2 linear velocity v (m/s), rows
+   out J[24]: 6x4, column-major J[r + 6*j] (row r, column j); rows 0-2 linear velocity v (m/s), rows
          3-5 angular velocity omega (rad/s), per unit joint rate
    work: 0 ints, 0 reals; 6 intermediate values as locals; 43 CasADi instructions */
 #define SCARA_TUTORIAL_JACOBIAN_SZ_ARG 1
@@ -97,10 +104,11 @@ int scara_tutorial_jacobian(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL
 int scara_tutorial_jacobian_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_mass_matrix ----------------------------------------------------------------
-   Mass matrix M(q), symmetric positive definite, reflected rotor inertia G^2 Jm on the diagonal.
+   Joint-space inertia, symmetric positive definite, rotor inertia included: M(q) = sum_i m_i Jv_i^T
+   Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm).
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
-   out M[16]: 4x4, column-major X[i + 4*j] (row i, column j); units kg m^2 between revolute joints,
-         kg m between a revolute and a prismatic one, kg between prismatic ones
+   out M[16]: 4x4, column-major M[i + 4*j] (row i, column j); mass matrix (kg m^2 between revolute
+         joints, kg m between a revolute and a prismatic one, kg between prismatic ones)
    work: 0 ints, 0 reals; 3 intermediate values as locals; 31 CasADi instructions */
 #define SCARA_TUTORIAL_MASS_MATRIX_SZ_ARG 1
 #define SCARA_TUTORIAL_MASS_MATRIX_SZ_RES 1
@@ -112,11 +120,12 @@ int scara_tutorial_mass_matrix(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_R
 int scara_tutorial_mass_matrix_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_coriolis -------------------------------------------------------------------
-   Coriolis/centrifugal matrix C(q, qd) from the Christoffel symbols (dM/dt - 2C is skew-symmetric);
-   C qd is the velocity torque.
+   Coriolis/centrifugal matrix from the Christoffel symbols of M: C(q, qd)_kj = sum_i Gamma_kij
+   qd_i; dM/dt - 2C is skew-symmetric.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
-   out C[16]: 4x4, column-major C[i + 4*j]; C qd in N m | N
+   out C[16]: 4x4, column-major C[i + 4*j] (row i, column j); Coriolis/centrifugal matrix; C qd is
+         the velocity torque, in the units of tau
    work: 0 ints, 0 reals; 4 intermediate values as locals; 30 CasADi instructions */
 #define SCARA_TUTORIAL_CORIOLIS_SZ_ARG 2
 #define SCARA_TUTORIAL_CORIOLIS_SZ_RES 1
@@ -128,7 +137,7 @@ int scara_tutorial_coriolis(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL
 int scara_tutorial_coriolis_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_gravity_torque -------------------------------------------------------------
-   Gravity torque G(q) = dV/dq.
+   Gravity torque: G(q) = dV/dq.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    out G[4]: gravity torque (1: N m, 2: N m, 3: N, 4: N m)
    work: 0 ints, 0 reals; 2 intermediate values as locals; 6 CasADi instructions */
@@ -142,7 +151,8 @@ int scara_tutorial_gravity_torque(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIA
 int scara_tutorial_gravity_torque_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_friction_torque ------------------------------------------------------------
-   Friction torque F(qd) = B G^2 qd + G Tc(sign qd): what the motor adds to overcome friction.
+   Friction torque the motor adds, at the link side: F(qd) = B G^2 qd + |G| Tc(sign qd); Tc(sign qd)
+   is Tc_pos for qd > 0, Tc_neg for qd < 0, 0 at rest.
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
    out F[4]: friction torque (1: N m, 2: N m, 3: N, 4: N m)
    work: 0 ints, 0 reals; 2 intermediate values as locals; 15 CasADi instructions */
@@ -156,11 +166,11 @@ int scara_tutorial_friction_torque(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORI
 int scara_tutorial_friction_torque_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_inverse_dynamics -----------------------------------------------------------
-   Inverse dynamics tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd), at the link side of the gearbox.
+   Inverse dynamics at the link side of the gearbox: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd).
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
    in  qdd[4]: joint accelerations (1: rad/s^2, 2: rad/s^2, 3: m/s^2, 4: rad/s^2)
-   out tau[4]: joint torques/forces (1: N m, 2: N m, 3: N, 4: N m)
+   out tau[4]: joint torques/forces at the link side (1: N m, 2: N m, 3: N, 4: N m)
    work: 0 ints, 0 reals; 14 intermediate values as locals; 71 CasADi instructions */
 #define SCARA_TUTORIAL_INVERSE_DYNAMICS_SZ_ARG 3
 #define SCARA_TUTORIAL_INVERSE_DYNAMICS_SZ_RES 1
@@ -172,10 +182,11 @@ int scara_tutorial_inverse_dynamics(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTOR
 int scara_tutorial_inverse_dynamics_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_forward_dynamics -----------------------------------------------------------
-   Forward dynamics qdd = M^-1 (tau - C qd - G - F).
+   Forward dynamics, by an LDL^T factorisation of M (no inverse formed): qdd = M^-1 (tau - C qd - G
+   - F).
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
-   in  tau[4]: joint torques/forces (1: N m, 2: N m, 3: N, 4: N m)
+   in  tau[4]: joint torques/forces at the link side (1: N m, 2: N m, 3: N, 4: N m)
    out qdd[4]: joint accelerations (1: rad/s^2, 2: rad/s^2, 3: m/s^2, 4: rad/s^2)
    work: 0 ints, 0 reals; 12 intermediate values as locals; 83 CasADi instructions */
 #define SCARA_TUTORIAL_FORWARD_DYNAMICS_SZ_ARG 3
@@ -188,7 +199,7 @@ int scara_tutorial_forward_dynamics(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTOR
 int scara_tutorial_forward_dynamics_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_kinetic_energy -------------------------------------------------------------
-   Kinetic energy 1/2 qd' M(q) qd.
+   Kinetic energy, rotors included: KE = qd^T M qd / 2.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
    out KE[1]: kinetic energy (J)
@@ -203,7 +214,7 @@ int scara_tutorial_kinetic_energy(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIA
 int scara_tutorial_kinetic_energy_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_potential_energy -----------------------------------------------------------
-   Potential energy V(q) of gravity.
+   Potential energy of gravity, zero at the world origin: PE = -sum_i m_i g . p_ci.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    out PE[1]: potential energy (J)
    work: 0 ints, 0 reals; 3 intermediate values as locals; 6 CasADi instructions */
@@ -217,14 +228,15 @@ int scara_tutorial_potential_energy(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTOR
 int scara_tutorial_potential_energy_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
 /* ---- scara_tutorial_ik -------------------------------------------------------------------------
-   Closed-form inverse kinematics of a SCARA pose, both elbow branches; no joint-limit check and
-   angles not wrapped (compare with scara_tutorial_qlim).
-   in  pose[4]: x, y, z (m) of the tool point and yaw (rad) = atan2(T[1], T[0]) of the tool frame
-   out q[8]: 4x2, column-major q[i + 4*k]: column k = elbow branch k (0: elbow angle +acos c, 1:
-         -acos c) (1: rad, 2: rad, 3: m, 4: rad)
+   Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - l1^2 -
+   l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B); no joint-limit check, angles not wrapped.
+   in  pose[4]: x, y, z of the tool point and yaw = atan2(T[1], T[0]) of the tool frame (m, m, m,
+         rad)
+   out q[8]: 4x2, column-major q[i + 4*k] (row i, column k); column k = elbow branch k (0: elbow
+         angle +acos c, 1: -acos c) (1: rad, 2: rad, 3: m, 4: rad)
    out c[1]: cosine of the elbow angle before clamping: |c| > 1 means out of reach (the branches are
          computed with c clamped to [-1, 1])
-   out r[1]: distance (m) of the wrist point from the first axis
+   out r[1]: distance of the wrist point from the first axis (m)
    work: 0 ints, 0 reals; 10 intermediate values as locals; 52 CasADi instructions */
 #define SCARA_TUTORIAL_IK_SZ_ARG 1
 #define SCARA_TUTORIAL_IK_SZ_RES 3
