@@ -13,9 +13,9 @@ list of Functions) and scara_sym/robot.py (which Functions the Robot methods wra
 they return). Every Function also has a parametric variant, named with PARAMETRIC_SUFFIX, taking
 the parameter vector p as its last input (PARAMETER).
 
-Shapes are tuples of dimensions: a number, "n" (the joint count), "n+1" or "p" (the length of
-the parameter vector). () is a scalar, ("n",) a vector, ("n", "n") a matrix; a CasADi Function
-holds a vector as an r x 1 and a scalar as a 1 x 1 matrix. An argument with `split` is one
+Shapes are tuples of dimensions: a number, "n" (the joint count), "n+1", "14n", or "p" (the
+length of the parameter vector). () is a scalar, ("n",) a vector, ("n", "n") a matrix; a CasADi
+Function holds a vector as an r x 1 and a scalar as a 1 x 1 matrix. An argument with `split` is one
 Function output per leading index (link_frames: T0 ... Tn, each 4 x 4), stacked by the Robot method.
 
 Units: `kind` names a per-joint unit in the spec's vocabulary (Joint.unit(kind),
@@ -30,20 +30,22 @@ from dataclasses import dataclass
 #: the name of a Function's parametric variant: name + PARAMETRIC_SUFFIX
 PARAMETRIC_SUFFIX = "_p"
 
-_DIM = re.compile(r"n(\+\d+)?|p")
+_DIM = re.compile(r"(\d*)n(?:\+(\d+))?|p")
 
 
 def dimension(d: int | str, n: int, n_params: int | None = None) -> int:
-    """A shape rule's dimension for a robot of n joints (and n_params parameters): 4, "n", "n+1", "p"."""
+    """A shape rule's dimension for a robot of n joints (and n_params parameters): 4, "n", "n+1",
+    "14n" (a multiple of n, plus a number if wanted: "10n+3"), "p"."""
     if isinstance(d, int):
         return d
-    if not isinstance(d, str) or not _DIM.fullmatch(d):
-        raise ValueError(f"not a dimension rule: {d!r} (a number, 'n', 'n+k' or 'p')")
+    m = _DIM.fullmatch(d) if isinstance(d, str) else None
+    if m is None:
+        raise ValueError(f"not a dimension rule: {d!r} (a number, 'n', 'kn', 'kn+m' or 'p')")
     if d == "p":
         if n_params is None:
             raise ValueError("the dimension 'p' needs the length of the parameter vector")
         return n_params
-    return n + (int(d[2:]) if len(d) > 1 else 0)
+    return int(m.group(1) or 1) * n + int(m.group(2) or 0)
 
 
 def joint_units(spec, kind: str) -> str:

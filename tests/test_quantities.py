@@ -64,9 +64,10 @@ def test_rows_are_well_formed():
     assert quantities.quantity("fk_p") is quantities.quantity("fk")
     with pytest.raises(KeyError, match="no quantity 'regressor'"):
         quantities.quantity("regressor")
-    assert [quantities.dimension(d, 6, 93) for d in (4, "n", "n+1", "p")] == [4, 6, 7, 93]
-    with pytest.raises(ValueError, match="not a dimension rule"):
-        quantities.dimension("2n", 6)
+    assert [quantities.dimension(d, 6, 93) for d in (4, "n", "n+1", "14n", "10n+3", "p")] == [4, 6, 7, 84, 63, 93]
+    for bad in ("n*2", "n-1", "m", "", 2.0):
+        with pytest.raises(ValueError, match="not a dimension rule"):
+            quantities.dimension(bad, 6)
 
 
 def test_unit_kinds_are_the_spec_vocabulary():
