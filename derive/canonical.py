@@ -108,6 +108,8 @@ class TrigRing:
 
     # -- conversion ----------------------------------------------------------------------------
     def from_expr(self, e) -> dict:
+        """e (a polynomial in the generators' sines, cosines and plain variables, coefficients in
+        the parameters; sines and cosines of numbers count as coefficients) as a canonical dict."""
         e = sp.expand(e)
         out: dict = {}
         for term in sp.Add.make_args(e):
@@ -129,13 +131,16 @@ class TrigRing:
         return self.reduce(out)
 
     def to_expr(self, d: dict) -> sp.Expr:
+        """The sympy expression of a polynomial dict: sum of coefficient * monomial."""
         return sp.Add(*[c.as_expr() * self.monomial(k) for k, c in sorted(d.items()) if c])
 
     def monomial(self, exps) -> sp.Expr:
+        """prod_k gens[k]^exps[k]."""
         return sp.Mul(*[g ** k for g, k in zip(self.gens, exps) if k])
 
     # -- arithmetic ----------------------------------------------------------------------------
     def reduce(self, d: dict) -> dict:
+        """d in canonical form: every sin(a)^2 replaced by 1 - cos(a)^2, zero terms dropped."""
         out: dict = {}
         stack = list(d.items())
         while stack:
@@ -157,6 +162,7 @@ class TrigRing:
 
     @staticmethod
     def add(*ds: dict) -> dict:
+        """The sum of polynomials (canonical in, canonical out)."""
         out: dict = {}
         for d in ds:
             for k, v in d.items():
@@ -164,10 +170,12 @@ class TrigRing:
         return {k: v for k, v in out.items() if v}
 
     def scale(self, d: dict, c) -> dict:
+        """c d, c a parameter expression or a ring element."""
         c = self.R.from_expr(sp.sympify(c)) if not hasattr(c, "ring") else c
         return {k: v * c for k, v in d.items() if v * c}
 
     def mul(self, a: dict, b: dict) -> dict:
+        """The product a b in canonical form."""
         out: dict = {}
         for ka, va in a.items():
             for kb, vb in b.items():

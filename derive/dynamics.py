@@ -51,6 +51,14 @@ class Dynamics:
 
 
 def derive_dynamics(kin: Kinematics, progress=lambda msg: None) -> Dynamics:
+    """Stage 2: M, C, G, F, the energies and tau = M qdd + C qd + G + F of `kin`'s robot.
+
+    M (n x n) = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G_i^2 Jm_i) from the link
+    Jacobians (`link_jacobians`); C (n x n) from the Christoffel symbols of M; G (n,) = dV/dq
+    with V = -sum_i m_i g . p_ci; F (n,) = B G^2 qd + |G| (Tc_pos [qd > 0] + Tc_neg [qd < 0]);
+    kinetic qd^T M qd / 2, potential V. Every entry is in TrigRing's canonical form with its
+    compound parameter coefficients named once (`groups`: k0, k1, ...). `progress(msg)` is told
+    each step."""
     sym, spec, n = kin.sym, kin.spec, kin.sym.n
     variables = [*sym.q, *sym.qd, *sym.qdd]
     jac = [link_jacobians(kin, i) for i in range(n)]

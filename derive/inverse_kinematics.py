@@ -80,7 +80,13 @@ def _flat(e, variables, tol: float = 1e-12):
 
 
 def derive_scara_ik(kin: Kinematics) -> ScaraIK | None:
-    """The closed form if the robot belongs to the SCARA family, else None."""
+    """Stage 3: the closed-form IK of a SCARA-family robot (4 joints RRRP in any order, every axis
+    vertical), proved from its own frames; None outside the family.
+
+    For a pose (x, y, z, yaw): w = (x, y) - c0 - Rz(yaw - psi0) u3, cB = (|w|^2 - l1^2 - l2^2) /
+    (2 l1 l2), B = e acos(cB) for the elbow branches e = +-1, A = atan2(w_y, w_x) - atan2(l2 sin B,
+    l1 + l2 cos B), then t1 = A - b1, t2 = B - b2 + b1, t3 = yaw - psi0 - t1 - t2, q_P = s_P (z - z0)
+    (the module docstring derives it). `solutions`: two (4, 1) sympy column vectors, e = +1 and -1."""
     spec, sym = kin.spec, kin.sym
     if spec.n != 4 or sorted(spec.joint_types) != ["P", "R", "R", "R"]:
         return None

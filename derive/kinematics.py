@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
-from .robot_file import GLOBAL_PARAMS, LINK_PARAMS, RobotSpec
+from scara_sym.spec import GLOBAL_PARAMS, LINK_PARAMS, RobotSpec
 
 
 def exact(x: float) -> sp.Expr:
@@ -59,6 +59,8 @@ class Symbols:
 
 
 def make_symbols(spec: RobotSpec) -> Symbols:
+    """The symbols of a derivation: q, qd, qdd (n each, real) and the parameter vector p
+    (15 n + 3, `spec.param_names()`); `consts` is filled by `derive_kinematics` with the lengths."""
     n = spec.n
     q = [sp.Symbol(f"q{i + 1}", real=True) for i in range(n)]
     qd = [sp.Symbol(f"qd{i + 1}", real=True) for i in range(n)]
@@ -68,22 +70,33 @@ def make_symbols(spec: RobotSpec) -> Symbols:
     return Symbols(n=n, q=q, qd=qd, qdd=qdd, params=params)
 
 
-def _rx(a):
+def rot_x(a) -> sp.Matrix:
+    """Rx(a): the 4x4 homogeneous rotation by angle a about x."""
     c, s = sp.cos(a), sp.sin(a)
     return sp.Matrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
 
 
-def _rz(t):
+def rot_z(t) -> sp.Matrix:
+    """Rz(t): the 4x4 homogeneous rotation by angle t about z."""
     c, s = sp.cos(t), sp.sin(t)
     return sp.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
-def _tx(a):
+def trans_x(a) -> sp.Matrix:
+    """Tx(a): the 4x4 homogeneous translation by a along x."""
     return sp.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
-def _tz(d):
+def trans_z(d) -> sp.Matrix:
+    """Tz(d): the 4x4 homogeneous translation by d along z."""
     return sp.Matrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, d], [0, 0, 0, 1]])
+
+
+#: the elementary factors of a D-H step by their kind in `Kinematics.steps`
+ELEMENTARY = {"Rx": rot_x, "Rz": rot_z, "Tx": trans_x, "Tz": trans_z}
+
+# the former private names, for derive/equations.py until it imports the public ones (issue 11's merge)
+_rx, _rz, _tx, _tz = rot_x, rot_z, trans_x, trans_z
 
 
 def _numeric_transform(rows) -> sp.Matrix:
@@ -125,14 +138,7 @@ class Kinematics:
         v = sp.Matrix([*point, 0 if direction else 1])
         for k in range(src, dst):
             for kind, val in self.steps[k]:  # T_{k,k+1} = product of factors; invert in order
-                if kind == "Rx":
-                    v = _rx(-val) * v
-                elif kind == "Rz":
-                    v = _rz(-val) * v
-                elif kind == "Tx":
-                    v = _tx(-val) * v
-                else:
-                    v = _tz(-val) * v
+                v = ELEMENTARY[kind](-val) * v
         return sp.Matrix([sp.expand(x) for x in v[:3]])
 
 
@@ -142,6 +148,16 @@ def tidy(e: sp.Expr) -> sp.Expr:
 
 
 def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
+    """Stage 1: the link frames, the tool pose and the geometric Jacobian of `spec` in closed form.
+
+    Per joint i (1-based), the D-H step T_{i-1,i} =
+        modified:  Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)
+        standard:  Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)
+    with theta_i = q_i + offset_i (revolute) or d_i = q_i + offset_i (prismatic); T_0i is the
+    product of the steps, the tool pose base T_0n tool (4x4), and the Jacobian (6 x n, world
+    frame, rows [v; omega] of the tool point) has column j = [z_j x (p - o_j); z_j] for a
+    revolute joint and [z_j; 0] for a prismatic one, z_j and o_j the axis and origin of joint
+    j's frame. Adds the non-zero lengths to `sym.consts`."""
     n = spec.n
     steps: list[list[tuple[str, sp.Expr]]] = []
     for i, j in enumerate(spec.joints):
@@ -170,12 +186,11 @@ def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
             factors = [("Rz", theta), ("Tz", d), ("Tx", a), ("Rx", alpha)]
         steps.append([(k, v) for k, v in factors if v != 0])
 
-    mats = {"Rx": _rx, "Rz": _rz, "Tx": _tx, "Tz": _tz}
     frames = [sp.eye(4)]
     for i in range(n):
         T = frames[-1]
         for kind, val in steps[i]:
-            T = T * mats[kind](val)
+            T = T * ELEMENTARY[kind](val)
         frames.append(T.applyfunc(tidy))
     axis_frame = [i + 1 if spec.convention == "modified" else i for i in range(n)]
 

@@ -15,8 +15,7 @@ import importlib
 from .errors import (DerivationError, GeneratedCodeError, InputError, LimitError, RobotFileError, RobotFileWarning,
                      ScaraSymError, UnreachableError)
 from .robot import Robot, default_robot_file, load, shipped_robots
-
-__version__ = "0.1.0"
+from .version import VERSION as __version__
 
 #: the modules users reach as attributes of the package (`scara_sym.trajectory.quintic(...)`), imported
 #: lazily on first access so that `import scara_sym` stays fast

@@ -133,12 +133,12 @@ def cmd_pass_through(command: str, argv: list[str]) -> int:
 # -- parser ---------------------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from .version import VERSION
 
     parser = argparse.ArgumentParser(
         prog=PROG,
         description="Closed-form robot kinematics and dynamics derived with sympy, compiled to CasADi Functions.")
-    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument("--version", action="version", version=f"{PROG} {VERSION}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ._calls import FastFunction
 from .compiled import select_backend
-from .derive.robot_file import LINK_PARAMS, RobotSpec, parse_robot
+from .spec import LINK_PARAMS, RobotSpec, parse_robot
 from .errors import GeneratedCodeError, InputError, ScaraSymError
 
 DEFAULT_ROBOT = "scara_tutorial"
@@ -441,7 +441,7 @@ def toolkit_fingerprint() -> str:
             versions.append(f"{dist} {metadata.version(dist)}")
         except metadata.PackageNotFoundError:
             versions.append(f"{dist} -")
-    from . import __version__
+    from .version import VERSION as __version__  # noqa: N811  (the package's own name for it)
 
     h.update("\n".join([f"scara-sym {__version__}", *versions, sys.version.split()[0]]).encode())
     for f in sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")):

@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 
 import scara_sym
-from scara_sym.derive.robot_file import (GLOBAL_PARAMS, IDENTITY4, LINK_PARAMS, RobotSpec, parse_robot,
-                                         read_robot)
+from scara_sym.spec import (GLOBAL_PARAMS, IDENTITY4, LINK_PARAMS, RobotSpec, parse_robot,
+                              read_robot)
 from scara_sym.errors import RobotFileError, ScaraSymError
 
 DEFAULT_PATH = Path(scara_sym.__file__).parent / "robots" / "scara_tutorial.toml"

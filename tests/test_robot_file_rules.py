@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import scara_sym
-from scara_sym.derive.robot_file import parse_robot, read_robot
+from scara_sym.spec import parse_robot, read_robot
 from scara_sym.errors import InputError, RobotFileError, RobotFileWarning, ScaraSymError
 
 ROOT = Path(__file__).resolve().parents[1]
