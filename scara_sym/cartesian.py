@@ -15,8 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import state_vector, time_vector
 from .errors import InputError, LimitError, ScaraSymError, UnreachableError
 from .ik import poses_to_xyzyaw
+from .protocols import RobotLike
 
 
 @dataclass(frozen=True)
@@ -66,12 +68,18 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def cartesian_line(robot, start, end, t, scaling: str = "quintic", q_start=None, check_speed: bool = True) -> CartesianPath:
-    """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t."""
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or len(t) < 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise InputError("cartesian_line: t must be an increasing, finite time vector of at least 2 samples")
-    tool_down = robot.module.IK_GEOMETRY["tool_down"] if robot.has_closed_form_ik else False
+def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_start=None,
+                   check_speed: bool = True) -> CartesianPath:
+    """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t.
+
+    t: (N,) strictly increasing times [s], N >= 2; scaling: "quintic" or "trapezoidal"; q_start:
+    (n,) the configuration whose elbow branch the path keeps (None: the first); check_speed:
+    LimitError when a joint needs more than its motor's speed. Returns a CartesianPath."""
+    fname = "cartesian_line"
+    t = time_vector(t, fname)
+    if q_start is not None:
+        q_start = state_vector(q_start, robot.n, "q_start", fname)
+    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
     ends = []
     for name, pose in (("start", start), ("end", end)):
         X, tilt, batch = poses_to_xyzyaw(pose, tool_down)
@@ -88,7 +96,7 @@ def cartesian_line(robot, start, end, t, scaling: str = "quintic", q_start=None,
     vel[:, :3] = ds[:, None] * (p1[:3] - p0[:3])
     vel[:, 3] = ds * dyaw
 
-    results, _ = robot._scara_ik.solve(poses)
+    results, _ = robot.closed_form_ik.solve(poses)
     for k, res in enumerate(results):
         if isinstance(res, ScaraSymError):
             x, y, z, yaw = poses[k]
@@ -102,7 +110,7 @@ def cartesian_line(robot, start, end, t, scaling: str = "quintic", q_start=None,
     if q_start is None:
         pick = 0
     else:
-        pick = int(np.argmin(np.linalg.norm(first.q - np.asarray(q_start, dtype=float), axis=1)))
+        pick = int(np.argmin(np.linalg.norm(first.q - q_start, axis=1)))
     branch = first.branch[pick]
     q = np.empty((len(t), robot.n))
     q[0] = first.q[pick]
@@ -132,7 +140,7 @@ def cartesian_line(robot, start, end, t, scaling: str = "quintic", q_start=None,
         if np.any(over > 1):
             k, j = np.unravel_index(int(np.argmax(over)), over.shape)
             jt = robot.spec.joints[j]
-            unit = "rad/s" if jt.type == "revolute" else "m/s"
+            unit = jt.unit("velocity")
             first_k = int(np.argmax((over > 1).any(axis=1)))
             raise LimitError(f"cartesian_line: joint {j + 1} ({jt.name}) needs {abs(qd[k, j]):.3f} {unit} at sample {k} "
                              f"(t = {t[k]:.3f} s); its motor allows {limits[j]:.3f} {unit} (max_speed "

@@ -29,7 +29,9 @@ import casadi as ca
 import numpy as np
 
 from ._calls import FastFunction
+from .checks import state_vector
 from .errors import InputError, UnreachableError
+from .protocols import RobotLike
 
 #: the task components, in the order of the Jacobian's rows and of a mask
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
@@ -93,7 +95,7 @@ RESTART_ITER = 30
 class _PerRobot:
     """What the solver keeps per Robot (a Robot is immutable): limits, starts, task, step Functions."""
 
-    def __init__(self, robot):
+    def __init__(self, robot: RobotLike):
         self.lo, self.hi = robot.qlim[:, 0], robot.qlim[:, 1]
         lo, hi = self.lo.copy(), self.hi.copy()
         span = np.where(np.array([t == "R" for t in robot.joint_types]), math.pi, 1.0)
@@ -110,18 +112,18 @@ class _PerRobot:
 _CACHE: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
-def _per_robot(robot) -> _PerRobot:
+def _per_robot(robot: RobotLike) -> _PerRobot:
     got = _CACHE.get(robot)
     if got is None:
         got = _CACHE[robot] = _PerRobot(robot)
     return got
 
 
-def _finite_limits(robot) -> tuple[np.ndarray, np.ndarray]:
+def _finite_limits(robot: RobotLike) -> tuple[np.ndarray, np.ndarray]:
     return _per_robot(robot).finite
 
 
-def _choose(robot, samples: int = 8, seed: int = 0) -> tuple[tuple[int, ...] | None, str]:
+def _choose(robot: RobotLike, samples: int = 8, seed: int = 0) -> tuple[tuple[int, ...] | None, str]:
     lo, hi = _finite_limits(robot)
     Q = np.random.default_rng(seed).uniform(lo, hi, size=(samples, robot.n))
     J = robot.jacobian(Q)  # (samples, 6, n)
@@ -152,7 +154,7 @@ def _choose(robot, samples: int = 8, seed: int = 0) -> tuple[tuple[int, ...] | N
                   f"rx, ry, rz]) (six 0/1 flags, at most {robot.n} of them 1)")
 
 
-def task_mask(robot) -> tuple[tuple[int, ...] | None, str]:
+def task_mask(robot: RobotLike) -> tuple[tuple[int, ...] | None, str]:
     """(mask, explanation): the six 0/1 flags [x y z rx ry rz] robot.ik matches by default for a chain
     without a closed form (None when the chain does not tell: ik then asks for its `mask` argument),
     chosen from the Jacobian at 8 random configurations within the limits; in order of preference:
@@ -166,7 +168,7 @@ def task_mask(robot) -> tuple[tuple[int, ...] | None, str]:
     return cache.task
 
 
-def check_mask(robot, mask, who: str = "ik_numeric") -> tuple[int, ...]:
+def check_mask(robot: RobotLike, mask, who: str = "ik_numeric") -> tuple[int, ...]:
     """mask as six 0/1 ints, or InputError naming the argument."""
     masks = _per_robot(robot).masks
     key = tuple(mask) if isinstance(mask, (tuple, list)) else None
@@ -182,7 +184,7 @@ def check_mask(robot, mask, who: str = "ik_numeric") -> tuple[int, ...]:
     return got
 
 
-def _check_mask(robot, mask, who: str) -> tuple[int, ...]:
+def _check_mask(robot: RobotLike, mask, who: str) -> tuple[int, ...]:
     try:
         m = np.asarray(mask, dtype=float)
     except (TypeError, ValueError):
@@ -215,7 +217,7 @@ def _rotation_vector_sx(R):
     return ca.if_else(angle < 1e-9, 0.5 * w, ca.if_else(math.pi - angle < 1e-6, near_pi, general))
 
 
-def _step_function(robot, rows: tuple[int, ...]) -> FastFunction:
+def _step_function(robot: RobotLike, rows: tuple[int, ...]) -> FastFunction:
     """(q, target [p*, R* row-major], lambda) -> (|e_m(q)|, q_new = clip(q + dq, qlim), |e_m(q_new)|),
     dq = (J_m^T J_m + lambda I)^-1 J_m^T e_m."""
     per_robot = _per_robot(robot).steps
@@ -251,7 +253,7 @@ def _target_vector(T: np.ndarray) -> np.ndarray:
     return np.concatenate([T[:3, 3], T[:3, :3].reshape(-1)])
 
 
-def solve(robot, T_target, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200,
+def solve(robot: RobotLike, T_target, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200,
           lam: float = 1e-3) -> NumericIKResult:
     """Levenberg-Marquardt from q0 (default: the middle of the joint limits) to the 4x4 pose T_target.
     mask None: the components task_mask(robot) chooses (InputError when the chain does not tell)."""
@@ -267,10 +269,7 @@ def solve(robot, T_target, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10,
     if q0 is None:
         q = cache.middle.copy()
     else:
-        q = np.minimum(np.maximum(np.asarray(q0, dtype=float), cache.lo), cache.hi)
-        if q.shape != (robot.n,) or not math.isfinite(q.sum()):
-            raise InputError(f"ik_numeric: q0 must be {robot.n} finite numbers (shape ({robot.n},)), "
-                             f"got {np.shape(q0)}")
+        q = np.minimum(np.maximum(state_vector(q0, robot.n, "q0", "ik_numeric"), cache.lo), cache.hi)
     step = _step_function(robot, tuple(i for i in range(6) if mask[i]))
     target = _target_vector(T_target)
     lam_box = np.array([float(lam)])
@@ -294,7 +293,7 @@ def solve(robot, T_target, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10,
     return NumericIKResult(q, True, err, it, "converged", mask)
 
 
-def ik(robot, pose, q_ref=None, mask=None, tol: float = 1e-10, max_iter: int = 200) -> np.ndarray:
+def ik(robot: RobotLike, pose, q_ref=None, mask=None, tol: float = 1e-10, max_iter: int = 200) -> np.ndarray:
     """robot.ik for a chain without a closed form: one 4x4 pose -> (n,), a batch (N, 4, 4) -> (N, n).
 
     From q_ref (per pose, or one for all; None: the middle of the limits), then, if that does not

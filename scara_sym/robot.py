@@ -330,7 +330,10 @@ class Robot:
         return getattr(self.module, "IK_GEOMETRY", None) is not None
 
     @property
-    def _scara_ik(self):
+    def closed_form_ik(self):
+        """The closed-form IK solver of a SCARA-family robot (scara_sym.ik.ScaraIK, built once):
+        geometry `g` (the generated IK_GEOMETRY), `r_range`, `z_range` [m], `solve(poses)`;
+        ScaraSymError for any other chain."""
         if self._ik_solver is None:
             if not self.has_closed_form_ik:
                 raise ScaraSymError(f"{self.name} ({self.joint_types}) is not a SCARA-family chain: it has no "
@@ -339,6 +342,8 @@ class Robot:
 
             self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY)
         return self._ik_solver
+
+    _scara_ik = closed_form_ik  # the former private name, for robot.py's and bench.py's callers until the merge
 
     def ik_numeric(self, pose, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200):
         """Levenberg-Marquardt IK of one 4x4 pose with a task mask (the toolbox's ikine): NumericIKResult

@@ -18,58 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import format_values, per_joint, positive_number, state_vector, time_vector
 from .errors import InputError
 
 __all__ = ["quintic", "trapezoidal", "via_points", "ViaPointTrajectory", "cartesian_line", "CartesianPath"]
-
-
-def _fmt(a: np.ndarray) -> str:
-    return np.array2string(np.asarray(a), precision=6, separator=", ", threshold=12)
-
-
-def _vector(name: str, value, n: int | None, fname: str = "quintic", first: str = "q0") -> np.ndarray:
-    """`value` as a finite float vector (of length n when n is given, the length of `first`)."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument '{name}' must be a vector of numbers, got {value!r}") from None
-    if arr.ndim == 0:
-        arr = arr.reshape(1)
-    if arr.ndim != 1:
-        raise InputError(f"{fname}: argument '{name}' must be a vector (one value per joint), "
-                         f"got shape {arr.shape}: {_fmt(arr)}")
-    if n is not None and arr.shape[0] != n:
-        raise InputError(f"{fname}: argument '{name}' has {arr.shape[0]} elements but {first} has {n} "
-                         f"({name} = {_fmt(arr)})")
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise InputError(f"{fname}: argument '{name}' is not finite at element {bad[0]} "
-                         f"(value {float(arr[bad[0]])!r}; {name} = {_fmt(arr)})")
-    return arr
-
-
-def _time(t, fname: str = "quintic") -> np.ndarray:
-    try:
-        arr = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument 't' must be a vector of times, got {t!r}") from None
-    if arr.ndim != 1:
-        hint = (" (a time vector is needed, e.g. np.linspace(0, 5, 101), not a number of samples)"
-                if arr.ndim == 0 else "")
-        raise InputError(f"{fname}: argument 't' must be a 1-D time vector, got shape {arr.shape}{hint}: {_fmt(arr)}")
-    if arr.shape[0] < 2:
-        raise InputError(f"{fname}: argument 't' must have at least 2 samples (start and end), got {arr.shape[0]}: "
-                         f"{_fmt(arr)}")
-    bad = np.flatnonzero(~np.isfinite(arr))
-    if bad.size:
-        raise InputError(f"{fname}: argument 't' is not finite at sample {bad[0]} (value {float(arr[bad[0]])!r})")
-    step = np.diff(arr)
-    bad = np.flatnonzero(~(step > 0))
-    if bad.size:
-        k = int(bad[0]) + 1
-        raise InputError(f"{fname}: argument 't' must be strictly increasing, but t[{k}] = {float(arr[k])!r} "
-                         f"is not greater than t[{k - 1}] = {float(arr[k - 1])!r}")
-    return arr
 
 
 def quintic(q0, q1, t, qd0=None, qd1=None, qdd0=None, qdd1=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -90,12 +42,13 @@ def quintic(q0, q1, t, qd0=None, qd1=None, qdd0=None, qdd1=None) -> tuple[np.nda
     accelerations [rad/s^2 or m/s^2].
     Returns q, qd, qdd, each of shape (N, n). Raises InputError naming the bad argument.
     """
-    q0 = _vector("q0", q0, None)
+    fname = "quintic"
+    q0 = state_vector(q0, None, "q0", fname)
     n = q0.shape[0]
-    q1 = _vector("q1", q1, n)
-    t = _time(t)
+    q1 = state_vector(q1, n, "q1", fname, like="q0")
+    t = time_vector(t, fname)
     zero = np.zeros(n)
-    v0, v1, a0, a1 = (zero if v is None else _vector(name, v, n)
+    v0, v1, a0, a1 = (zero if v is None else state_vector(v, n, name, fname, like="q0")
                       for name, v in (("qd0", qd0), ("qd1", qd1), ("qdd0", qdd0), ("qdd1", qdd1)))
     T = t[-1] - t[0]
     v0, v1, a0, a1 = v0 * T, v1 * T, a0 * T * T, a1 * T * T
@@ -139,10 +92,10 @@ def trapezoidal(q0, q1, t, v=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     with the admissible range.
     """
     fname = "trapezoidal"
-    q0 = _vector("q0", q0, None, fname)
+    q0 = state_vector(q0, None, "q0", fname)
     n = q0.shape[0]
-    q1 = _vector("q1", q1, n, fname)
-    t = _time(t, fname)
+    q1 = state_vector(q1, n, "q1", fname, like="q0")
+    t = time_vector(t, fname)
     T = t[-1] - t[0]
     h = q1 - q0
     moving = h != 0
@@ -150,11 +103,11 @@ def trapezoidal(q0, q1, t, v=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if v is None:
         speed = 1.5 * avg
     else:
-        speed = _vector("v", v, n, fname)
+        speed = state_vector(v, n, "v", fname, like="q0")
         neg = np.flatnonzero(speed < 0)
         if neg.size:
             raise InputError(f"{fname}: argument 'v' is a speed (>= 0; the direction is that of q1 - q0), but joint "
-                             f"{neg[0] + 1} has v = {float(speed[neg[0]])!r} (v = {_fmt(speed)})")
+                             f"{neg[0] + 1} has v = {float(speed[neg[0]])!r} (v = {format_values(speed)})")
         problems = []
         for j in np.flatnonzero(moving):
             lo, hi, s = avg[j], 2 * avg[j], speed[j]
@@ -223,37 +176,6 @@ class ViaPointTrajectory:
 _MAX_SAMPLES = 10_000_000
 
 
-def _positive_scalar(fname: str, name: str, value) -> float:
-    try:
-        x = float(np.asarray(value, dtype=float))
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument '{name}' must be one positive number, got {value!r}") from None
-    if not (np.isfinite(x) and x > 0):
-        raise InputError(f"{fname}: argument '{name}' must be a positive finite number, got {x!r}")
-    return x
-
-
-def _per_item(fname: str, name: str, value, count: int, what: str, allow_inf: bool) -> np.ndarray:
-    """A scalar (broadcast) or one positive value per item (`what`: 'joint', 'point')."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument '{name}' must be a number or one number per {what}, got {value!r}") from None
-    if arr.ndim == 0:
-        arr = np.full(count, float(arr))
-    if arr.shape != (count,):
-        raise InputError(f"{fname}: argument '{name}' must be a number or a vector of {count} (one per {what}), "
-                         f"got shape {arr.shape}: {_fmt(arr)}")
-    ok = (arr > 0) & (np.isfinite(arr) | (allow_inf & np.isposinf(arr)))
-    bad = np.flatnonzero(~ok)
-    if bad.size:
-        k = int(bad[0])
-        rule = "positive (inf for no limit)" if allow_inf else "positive and finite"
-        raise InputError(f"{fname}: argument '{name}' must be {rule}, but {what} {k + 1} has "
-                         f"{float(arr[k])!r} ({name} = {_fmt(arr)})")
-    return arr
-
-
 def _ceil_steps(x: np.ndarray, step: float) -> np.ndarray:
     """The number of steps of length `step` that covers x, tolerant of round-off in x / step."""
     return np.ceil(np.asarray(x) / step * (1 - 1e-12)).astype(np.int64)
@@ -301,15 +223,15 @@ def via_points(vias, dt, qd_max, t_acc, q0=None) -> ViaPointTrajectory:
         raise InputError(f"{fname}: argument 'vias' is not finite at row {r}, joint {j + 1} (value {float(P[r, j])!r})")
     n = P.shape[1]
     if q0 is not None:
-        start = _vector("q0", q0, n, fname, first="each row of 'vias'")
+        start = state_vector(q0, n, "q0", fname, like="each row of 'vias'")
         P = np.vstack([start, P])
     if P.shape[0] < 2:
         raise InputError(f"{fname}: need a start and at least one more point, got {P.shape[0]} point in all "
                          f"(give q0, or at least 2 rows of 'vias')")
     m = P.shape[0] - 1
-    dt = _positive_scalar(fname, "dt", dt)
-    qd_max = _per_item(fname, "qd_max", qd_max, n, "joint", allow_inf=True)
-    ta_req = _per_item(fname, "t_acc", t_acc, m + 1, "point", allow_inf=False)
+    dt = positive_number(dt, "dt", fname)
+    qd_max = per_joint(qd_max, n, "qd_max", fname, positive=True, finite=False)
+    ta_req = per_joint(t_acc, m + 1, "t_acc", fname, positive=True, what="point")
 
     ka = 2 * _ceil_steps(ta_req, 2 * dt)  # blend lengths in samples, even
     delta = np.diff(P, axis=0)  # (m, n)

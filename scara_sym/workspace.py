@@ -17,7 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputError
+from .checks import count
+from .protocols import RobotLike
 
 
 @dataclass(frozen=True)
@@ -64,9 +65,9 @@ class WorkspaceBounds:
                 f"polar sector {sector}{extra}")
 
 
-def bounds(robot) -> WorkspaceBounds:
+def bounds(robot: RobotLike) -> WorkspaceBounds:
     """The exact workspace bounds of a SCARA-family robot from its geometry and joint limits."""
-    ik = robot._scara_ik
+    ik = robot.closed_form_ik
     g = ik.g
     l1, l2 = g["l1"], g["l2"]
     lo2, hi2 = robot.qlim[g["arm"][1]]
@@ -89,14 +90,13 @@ def bounds(robot) -> WorkspaceBounds:
                            tool_offset=float(math.hypot(*g["u3"])))
 
 
-def monte_carlo(robot, n: int = 5000, seed=None, chunk: int = 250_000) -> np.ndarray:
+def monte_carlo(robot: RobotLike, n: int = 5000, seed=None, chunk: int = 250_000) -> np.ndarray:
     """Tool positions (n, 3) of n joint vectors drawn uniformly within the limits (the tutorial's 5.1)."""
-    if n < 0 or int(n) != n:
-        raise InputError(f"monte_carlo: n must be a non-negative integer, got {n!r}")
+    n = count(n, "n", "monte_carlo")
     rng = np.random.default_rng(seed)
-    out = np.empty((int(n), 3))
-    for start in range(0, int(n), chunk):
-        m = min(chunk, int(n) - start)
+    out = np.empty((n, 3))
+    for start in range(0, n, chunk):
+        m = min(chunk, n - start)
         q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], size=(m, robot.n))
         out[start:start + m] = robot.fk(q)[:, :3, 3]
     return out

@@ -171,7 +171,7 @@ def test_joint_limit_violation_names_joint_and_amount(limited):
 def test_joint_limits_shrink_the_radius_range(limited):
     # q2 within +-150 deg: r_min = sqrt(a1^2 + a2^2 + 2 a1 a2 cos 150 deg)
     r_min = math.sqrt(0.25**2 + 0.2**2 + 2 * 0.25 * 0.2 * math.cos(math.radians(150)))
-    assert limited._scara_ik.r_range == pytest.approx((r_min, 0.45), abs=1e-12)
+    assert limited.closed_form_ik.r_range == pytest.approx((r_min, 0.45), abs=1e-12)
     with pytest.raises(scara_sym.UnreachableError, match=r"joint 2 \(q2\) would be"):
         limited.ik((0.1, 0.0, 0.45, 0.0))  # r = 100 mm > 50 mm, but needs |q2| > 150 deg
 
