@@ -66,7 +66,7 @@ def cmd_derive(args) -> int:
     else:
         robot_file = Path(args.robot)
         if args.out is None:
-            from .derive.robot_file import read_robot
+            from .spec import read_robot
 
             out_dir = Path("generated") / read_robot(robot_file).name
             command = regenerate_command(args.robot)

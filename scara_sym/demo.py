@@ -326,7 +326,7 @@ def run(out_dir: str | Path = "demo_out", robot=None, out=None, draw: bool = Tru
     trajectory and torques (t, q, qd, qdd, tau, tau_rigid)."""
     out = sys.stdout if out is None else out
     if robot is None:
-        from . import load
+        from .robot import load
 
         robot = load()
     out_dir = Path(out_dir)
