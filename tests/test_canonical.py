@@ -38,6 +38,14 @@ def ring_for(*exprs) -> TrigRing:
     return TrigRing([*exprs, *(sp.sin(x) + sp.cos(x) for x in ANGLES)], PLAIN, PARAMS)
 
 
+def random_case(seed: int, terms: int):
+    """(rng, e, its ring, e in the ring) for one random polynomial."""
+    rng = random.Random(seed)
+    e = random_poly(rng, terms)
+    tr = ring_for(e)
+    return rng, e, tr, tr.from_expr(e)
+
+
 def same_value(e1, e2, rng: random.Random, points: int = 4) -> bool:
     f1, f2 = (sp.lambdify(ALL, e, "math") for e in (e1, e2))
     for _ in range(points):
@@ -69,10 +77,7 @@ def test_sum_product_scale_and_shift_agree_with_sympy(seed):
 
 @pytest.mark.parametrize("seed", range(6))
 def test_derivatives_agree_with_sympy(seed):
-    rng = random.Random(100 + seed)
-    e = random_poly(rng, terms=5)
-    tr = ring_for(e)
-    d = tr.from_expr(e)
+    rng, e, tr, d = random_case(100 + seed, terms=5)
     for v in (q1, q2, qd1):
         got = tr.diff(d, v)
         assert canonical(tr, got)
@@ -95,10 +100,7 @@ def test_sin_squared_is_written_one_minus_cos_squared():
 
 @pytest.mark.parametrize("seed", range(5))
 def test_from_expr_and_to_expr_round_trip(seed):
-    rng = random.Random(200 + seed)
-    e = random_poly(rng, terms=6)
-    tr = ring_for(e)
-    d = tr.from_expr(e)
+    rng, e, tr, d = random_case(200 + seed, terms=6)
     assert same_value(tr.to_expr(d), e, rng)
     assert tr.from_expr(tr.to_expr(d)) == d  # canonical in, the same canonical out
     # reduce_trig is the same canonical form as an expression
