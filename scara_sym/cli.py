@@ -66,7 +66,7 @@ def cmd_derive(args) -> int:
     else:
         robot_file = Path(args.robot)
         if args.out is None:
-            from .derive.robot_file import read_robot
+            from .spec import read_robot
 
             out_dir = Path("generated") / read_robot(robot_file).name
             command = regenerate_command(args.robot)
@@ -133,12 +133,12 @@ def cmd_pass_through(command: str, argv: list[str]) -> int:
 # -- parser ---------------------------------------------------------------------------------------
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from .version import VERSION
 
     parser = argparse.ArgumentParser(
         prog=PROG,
         description="Closed-form robot kinematics and dynamics derived with sympy, compiled to CasADi Functions.")
-    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument("--version", action="version", version=f"{PROG} {VERSION}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 

@@ -22,7 +22,7 @@ import numpy as np
 
 from ._calls import FastFunction
 from .compiled import select_backend
-from .derive.robot_file import LINK_PARAMS, RobotSpec, parse_robot
+from .spec import LINK_PARAMS, RobotSpec, parse_robot
 from .errors import GeneratedCodeError, InputError, ScaraSymError
 
 DEFAULT_ROBOT = "scara_tutorial"
@@ -326,7 +326,10 @@ class Robot:
         return getattr(self.module, "IK_GEOMETRY", None) is not None
 
     @property
-    def _scara_ik(self):
+    def closed_form_ik(self):
+        """The closed-form IK solver of a SCARA-family robot (scara_sym.ik.ScaraIK, built once):
+        geometry `g` (the generated IK_GEOMETRY), `r_range`, `z_range` [m], `solve(poses)`;
+        ScaraSymError for any other chain."""
         if self._ik_solver is None:
             if not self.has_closed_form_ik:
                 raise ScaraSymError(f"{self.name} ({self.joint_types}) is not a SCARA-family chain: it has no "
@@ -335,6 +338,8 @@ class Robot:
 
             self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY)
         return self._ik_solver
+
+    _scara_ik = closed_form_ik  # the former private name, for robot.py's and bench.py's callers until the merge
 
     def ik_numeric(self, pose, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200):
         """Levenberg-Marquardt IK of one 4x4 pose with a task mask (the toolbox's ikine): NumericIKResult
@@ -437,7 +442,7 @@ def toolkit_fingerprint() -> str:
             versions.append(f"{dist} {metadata.version(dist)}")
         except metadata.PackageNotFoundError:
             versions.append(f"{dist} -")
-    from . import __version__
+    from .version import VERSION as __version__  # noqa: N811  (the package's own name for it)
 
     h.update("\n".join([f"scara-sym {__version__}", *versions, sys.version.split()[0]]).encode())
     for f in sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")):
