@@ -16,10 +16,8 @@ import re
 import sympy as sp
 
 from . import quantities
-from .kinematics import _rx, _rz, _tx, _tz, tidy
+from .kinematics import ELEMENTARY, tidy
 from .python_writer import safe_command, safe_name
-
-_MATS = {"Rx": _rx, "Rz": _rz, "Tx": _tx, "Tz": _tz}
 
 
 #: characters a backslash makes literal in (GitHub-flavoured) Markdown; & < > become entities
@@ -140,7 +138,7 @@ def equations_markdown(d, command: str) -> str:
     for i, steps in enumerate(kin.steps):
         T = sp.eye(4)
         for kind, val in steps:
-            T = T * _MATS[kind](val)
+            T = T * ELEMENTARY[kind](val)
         T = T.applyfunc(tidy)
         rel = "".join({"Rx": r"R_x", "Rz": r"R_z", "Tx": r"T_x", "Tz": r"T_z"}[k] + f"({tex(v)})" for k, v in steps)
         L += [f"$$T_{{{i}{i + 1}}} = {rel} = {tex(T)}$$", ""]

@@ -95,9 +95,6 @@ def trans_z(d) -> sp.Matrix:
 #: the elementary factors of a D-H step by their kind in `Kinematics.steps`
 ELEMENTARY = {"Rx": rot_x, "Rz": rot_z, "Tx": trans_x, "Tz": trans_z}
 
-# the former private names, for derive/equations.py until it imports the public ones (issue 11's merge)
-_rx, _rz, _tx, _tz = rot_x, rot_z, trans_x, trans_z
-
 
 def _numeric_transform(rows) -> sp.Matrix:
     return sp.Matrix([[exact(x) for x in r] for r in rows])

@@ -35,6 +35,8 @@ from pathlib import Path
 import sympy as sp
 
 from scara_sym.errors import DerivationError, GeneratedCodeError
+from scara_sym.spec import RobotSpec, read_robot
+from scara_sym.version import VERSION
 
 from . import quantities
 from .canonical import reduce_trig
@@ -45,9 +47,7 @@ from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
-from .robot_file import RobotSpec, read_robot
 
-VERSION = "0.1.0"
 #: manifest fields that depend on the run, not on the input (left out of byte comparisons)
 VOLATILE_FIELDS = ("derivation_seconds", "total_seconds")
 

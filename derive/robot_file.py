@@ -7,7 +7,5 @@ files" and "RobotSpec, Joint, Motor"). New code imports from `scara_sym.spec`.
 from __future__ import annotations
 
 from scara_sym.spec import GLOBAL_PARAMS, LINK_PARAMS, Joint, Motor, RobotSpec, parse_robot, read_robot
-# not documented, still imported from here by modules that move to scara_sym.spec at the merge
-from scara_sym.spec import PARAM_RULES, inertia_problem  # noqa: F401  (transitional)
 
 __all__ = ["read_robot", "parse_robot", "RobotSpec", "Joint", "Motor", "LINK_PARAMS", "GLOBAL_PARAMS"]

@@ -22,8 +22,9 @@ import numpy as np
 
 from ._calls import FastFunction
 from .compiled import select_backend
-from .spec import LINK_PARAMS, RobotSpec, parse_robot
+from .derive import quantities  # the table of quantities (plain Python, no sympy)
 from .errors import GeneratedCodeError, InputError, ScaraSymError
+from .spec import LINK_PARAMS, RobotSpec, parse_robot
 
 DEFAULT_ROBOT = "scara_tutorial"
 
@@ -90,8 +91,6 @@ def read_generated(folder: str | Path) -> tuple[RobotSpec, types.ModuleType, dic
     return spec, mod, manifest
 
 
-# the table of quantities (plain Python, no sympy): which Functions the methods wrap, what they return
-from .derive import quantities  # noqa: E402  (kept out of the import block above, which moves with the spec)
 
 #: the Functions a Robot method of the same name wraps (quantities.methods())
 _METHODS = tuple(q.name for q in quantities.methods())
@@ -196,7 +195,7 @@ class Robot:
         payload's inertia positive semi-definite with principal moments obeying the triangle
         inequality, magnitudes within the reader's bounds.
         """
-        from .derive.robot_file import PARAM_RULES, inertia_problem
+        from .spec import PARAM_RULES, inertia_problem
         from .errors import RobotFileError
 
         try:
@@ -374,7 +373,7 @@ class Robot:
 
     def elbow_angle(self, q):
         """The planar arm's elbow angle B = s2 q_r2 + b2 - b1 (SCARA family); singular where sin B = 0."""
-        g = self._scara_ik.g
+        g = self.closed_form_ik.g
         q = np.asarray(q, dtype=float)
         return g["signs"][1] * q[..., g["arm"][1]] + g["b2"] - g["b1"]
 
@@ -391,7 +390,7 @@ class Robot:
         angle shifted by 2 pi into its limits where that brings it in. Raises UnreachableError
         naming the constraint violated (radius, height, tool tilt, joint limit) and by how much.
         """
-        return self._scara_ik.ik_all(pose)
+        return self.closed_form_ik.ik_all(pose)
 
     def ik(self, pose, q_ref=None, mask=None):
         """A joint configuration within the limits that puts the tool at `pose`: (n,), or (N, n) for a batch.
@@ -412,11 +411,11 @@ class Robot:
 
             if check_mask(self, mask, "ik") != (1, 1, 1, 0, 0, 1):
                 return self._numeric_ik_or_raise(pose, q_ref, mask)
-        return self._scara_ik.ik(pose, q_ref)
+        return self.closed_form_ik.ik(pose, q_ref)
 
     def ik_solutions(self, pose):
         """IKSolutions (q, branch names, singularity, rejected branches) per pose; UnreachableError raised."""
-        results, batch = self._scara_ik.solve(pose)
+        results, batch = self.closed_form_ik.solve(pose)
         for res in results:
             if isinstance(res, ScaraSymError):
                 raise res
@@ -424,16 +423,18 @@ class Robot:
 
     def reachable(self, points):
         """True for each tool position (x, y, z) some configuration within the limits reaches: bool or (N,)."""
-        return self._scara_ik.reachable(points)
+        return self.closed_form_ik.reachable(points)
 
 
 def toolkit_fingerprint() -> str:
-    """sha256 of what decides the generated code besides the robot file: scara-sym's version and the
-    source of its derivation (derive/*.py), the sympy and casadi versions, the Python version. A
-    cached derivation made by another toolkit is never loaded: it has another key."""
+    """sha256 of what decides the generated code besides the robot file: scara-sym's version, the
+    source of its derivation (derive/*.py) and of the model it reads (scara_sym/spec.py, errors.py,
+    version.py), the sympy and casadi versions, the Python version. A cached derivation made by
+    another toolkit is never loaded: it has another key."""
     from importlib import metadata
 
     from . import derive as derive_pkg
+    from .version import VERSION
 
     h = hashlib.sha256()
     versions = []
@@ -442,10 +443,11 @@ def toolkit_fingerprint() -> str:
             versions.append(f"{dist} {metadata.version(dist)}")
         except metadata.PackageNotFoundError:
             versions.append(f"{dist} -")
-    from .version import VERSION as __version__  # noqa: N811  (the package's own name for it)
-
-    h.update("\n".join([f"scara-sym {__version__}", *versions, sys.version.split()[0]]).encode())
-    for f in sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")):
+    h.update("\n".join([f"scara-sym {VERSION}", *versions, sys.version.split()[0]]).encode())
+    here = Path(__file__).resolve().parent
+    sources = [*sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")),
+               *(here / f for f in ("spec.py", "errors.py", "version.py"))]
+    for f in sources:
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()
 

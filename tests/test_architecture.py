@@ -58,10 +58,6 @@ KNOWN_TO_FIX = {
     "private: bench <- plots._new_figure",
     "private: bench <- plots._save",
     "private: bench_sim <- simulate._steps",
-    "private: derive.equations <- derive.kinematics._rx",
-    "private: derive.equations <- derive.kinematics._rz",
-    "private: derive.equations <- derive.kinematics._tx",
-    "private: derive.equations <- derive.kinematics._tz",
 }
 
 
