@@ -99,7 +99,11 @@ EXTRA = {"scara_sym.cartesian": ["cartesian_line", "CartesianPath"],
          "scara_sym.workspace": ["bounds", "monte_carlo", "WorkspaceBounds"],
          "scara_sym.derive.robot_file": ["read_robot", "parse_robot", "RobotSpec", "Joint", "Motor", "LINK_PARAMS",
                                          "GLOBAL_PARAMS"],
-         "scara_sym.derive.pipeline": ["derive", "write_generated", "derive_file"]}
+         "scara_sym.derive.pipeline": ["derive", "write_generated", "derive_file"],
+         "scara_sym.spec": ["read_robot", "parse_robot", "RobotSpec", "Joint", "Motor", "LINK_PARAMS", "GLOBAL_PARAMS",
+                            "JOINT_UNITS", "UNIT_KINDS"],
+         "scara_sym.protocols": ["RobotLike"],
+         "scara_sym.checks": ["per_joint", "state_vector"]}
 
 
 def test_api_names_every_exported_name():
