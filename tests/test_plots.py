@@ -15,7 +15,8 @@ from PIL import Image
 import scara_sym
 from scara_sym import InputError, ScaraSymError
 from scara_sym.animation import MissingDependencyError, animate
-from scara_sym.plots import _robot_geometry, plot_robot, plot_workspace
+from scara_sym.plots import plot_robot, plot_workspace
+from scara_sym.plots.geometry import robot_geometry
 from scara_sym.trajectory import quintic
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -89,7 +90,7 @@ def test_drawn_chain_is_the_dh_construction(robot, tmp_path):
     chain ends at fk's tool position, and a prismatic joint's stroke spans its limits."""
     rng = np.random.default_rng(7)
     Q = rng.uniform(robot.qlim[:, 0], robot.qlim[:, 1], (50, robot.n))
-    g = _robot_geometry(robot, robot.link_frames(Q))
+    g = robot_geometry(robot, robot.link_frames(Q))
     chain = g["chain"]
     assert chain.shape == (50, 2 * robot.n + 2, 3)
     np.testing.assert_allclose(chain[:, -1], robot.fk(Q)[:, :3, 3], atol=1e-12)
@@ -219,7 +220,7 @@ def test_mp4_with_ffmpeg(tutorial, tmp_path):
 
 
 def test_a_failed_render_leaves_no_file(tutorial, tmp_path, monkeypatch):
-    import scara_sym.animation as animation
+    import scara_sym.plots.animation as animation  # where animate renames its file
 
     def boom(src, dst):
         raise OSError("disk full")
