@@ -1,30 +1,14 @@
 """Pinocchio as the independent reference for scara-sym's kinematics and dynamics (tests only).
 
-`PinocchioRef(spec)` builds a `pinocchio.Model` by hand from a `RobotSpec`'s D-H rows and answers
-the same questions as the runtime `Robot`, one configuration at a time (numpy float64 in and out).
-Nothing here comes from the sympy derivation or the generated code, so agreement is evidence.
+`PinocchioRef(spec)` takes the `pinocchio.Model` of a `RobotSpec`'s D-H rows from
+scara_sym.bench.pinocchio_model.build_model (the one RobotSpec -> Pinocchio builder, shared with
+the benchmark, written by hand from docs/conventions.md: its docstring gives the mapping of the
+D-H rows, base, tool, inertias and gravity onto Pinocchio) and answers the same questions as the
+runtime `Robot`, one configuration at a time (numpy float64 in and out). Nothing here comes from
+the sympy derivation or the generated code, so agreement is evidence.
 
-Conventions (docs/conventions.md), and how they map onto Pinocchio:
+How the quantities are read off Pinocchio:
 
-* D-H.  modified (Craig): ``T_{i-1,i} = Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)``, joint i
-  about/along z_i.  standard: ``T_{i-1,i} = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``, joint i
-  about/along z_{i-1}.  Revolute ``theta_i = q_i + offset_i``; prismatic ``d_i = q_i + offset_i``.
-  Each link transform is split as ``T_{i-1,i} = pre_i * J(q_i) * post_i`` with ``J`` = Rz(q) or
-  Tz(q) (Pinocchio's JointModelRZ / JointModelPZ), using that Rz(q) and Tz(.) commute:
-
-  - modified: ``pre_i = Rx(alpha) Tx(a) Rz(theta_c) Tz(d_c)``, ``post_i = I``;
-  - standard: ``pre_i = Rz(theta_c) Tz(d_c)``, ``post_i = Tx(a) Rx(alpha)``;
-
-  where (theta_c, d_c) = (offset, d) for a revolute joint and (theta, offset) for a prismatic one.
-  Pinocchio joint i's frame is ``frame_{i-1} * pre_i * J(q_i)``; the D-H frame i (where link i's
-  inertia lives) is that times ``post_i``.  Joint i's placement in its parent joint is therefore
-  ``post_{i-1} * pre_i`` (``base * pre_1`` for the first joint, the universe being the world).
-* ``T_world_tool = base * T_01 * ... * T_{n-1,n} * tool``: an OP_FRAME "tool" on the last joint.
-* Inertia ``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` are the entries of the 3x3 tensor about the centre of
-  mass in link frame i (``I[0,1] = Ixy``, ``I[1,2] = Iyz``, ``I[0,2] = Ixz``), which is exactly
-  what ``pin.Inertia(mass, lever, I3)`` takes (I3 about the CoM, lever = CoM in the body frame).
-* ``gravity`` is the physical acceleration of gravity in the world frame (the frame poses and
-  Jacobians are expressed in, i.e. before the base transform): ``model.gravity.linear``.
 * Motors, all at the link side: armature ``G^2 Jm`` (``model.armature``);
   ``F_i(qd) = B G^2 qd_i + |G| * (Tc_pos if qd_i > 0, Tc_neg if qd_i < 0, 0 if qd_i == 0)``.
   Pinocchio 4.1 applies ``model.armature`` in ``rnea`` (adds armature * qdd), ``crba`` (adds it to
@@ -48,39 +32,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from scara_sym.derive.robot_file import RobotSpec
+from scara_sym.bench.pinocchio_model import build_model, inertia_matrix
 
 __all__ = ["PinocchioRef", "inertia_matrix"]
-
-
-def inertia_matrix(inertia) -> np.ndarray:
-    """The symmetric 3x3 tensor from the toolbox order [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]."""
-    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (float(x) for x in inertia)
-    return np.array([[Ixx, Ixy, Ixz],
-                     [Ixy, Iyy, Iyz],
-                     [Ixz, Iyz, Izz]])
-
-
-def _rx(angle: float) -> pin.SE3:
-    return pin.SE3(pin.utils.rotate("x", float(angle)), np.zeros(3))
-
-
-def _rz(angle: float) -> pin.SE3:
-    return pin.SE3(pin.utils.rotate("z", float(angle)), np.zeros(3))
-
-
-def _tx(dist: float) -> pin.SE3:
-    return pin.SE3(np.eye(3), np.array([float(dist), 0.0, 0.0]))
-
-
-def _tz(dist: float) -> pin.SE3:
-    return pin.SE3(np.eye(3), np.array([0.0, 0.0, float(dist)]))
-
-
-def _se3(matrix) -> pin.SE3:
-    """A pin.SE3 from a 4x4 homogeneous matrix given as nested tuples/lists/array."""
-    T = np.asarray(matrix, dtype=float)
-    return pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
 
 
 class PinocchioRef:
@@ -92,42 +46,14 @@ class PinocchioRef:
     ``tool_frame`` and ``link_frames`` (frame ids of the tool and of the D-H frames 1..n).
     """
 
-    def __init__(self, spec: RobotSpec):
-        if spec.convention not in ("modified", "standard"):
-            raise ValueError(f"unknown D-H convention {spec.convention!r}")
+    def __init__(self, spec):
         self.spec = spec
         self.n = spec.n
         self.base = np.asarray(spec.base, dtype=float)
-        model = pin.Model()
-        model.name = spec.name
-        model.gravity = pin.Motion(np.asarray(spec.gravity, dtype=float), np.zeros(3))
-
-        parent = 0  # the universe joint == the world frame
-        parent_post = _se3(spec.base)  # placement of "frame i-1" in the parent joint's frame
-        self.link_frames: list[int] = []
-        for i, jt in enumerate(spec.joints, start=1):
-            if jt.type == "revolute":
-                theta_c, d_c = jt.offset, jt.d
-                joint_model = pin.JointModelRZ()
-            elif jt.type == "prismatic":
-                theta_c, d_c = jt.theta, jt.offset
-                joint_model = pin.JointModelPZ()
-            else:
-                raise ValueError(f"joint {i}: unknown joint type {jt.type!r}")
-            if spec.convention == "modified":
-                pre = _rx(jt.alpha) * _tx(jt.a) * _rz(theta_c) * _tz(d_c)
-                post = pin.SE3.Identity()
-            else:
-                pre = _rz(theta_c) * _tz(d_c)
-                post = _tx(jt.a) * _rx(jt.alpha)
-            jid = model.addJoint(parent, joint_model, parent_post * pre, jt.name)
-            body = pin.Inertia(float(jt.mass), np.asarray(jt.com, dtype=float), inertia_matrix(jt.inertia))
-            model.appendBodyToJoint(jid, body, post)
-            self.link_frames.append(
-                model.addFrame(pin.Frame(f"link{i}", jid, post, pin.FrameType.OP_FRAME), False))
-            parent, parent_post = jid, post
-        self.tool_frame = model.addFrame(
-            pin.Frame("tool", parent, parent_post * _se3(spec.tool), pin.FrameType.OP_FRAME), False)
+        built = build_model(spec, pin, link_frames=True)
+        self.model = built.model
+        self.link_frames: list[int] = list(built.link_frames)
+        self.tool_frame = built.tool_frame
 
         self.G = np.array([jt.motor.G for jt in spec.joints], dtype=float)
         self.Jm = np.array([jt.motor.Jm for jt in spec.joints], dtype=float)
@@ -135,10 +61,9 @@ class PinocchioRef:
         self.Tc_pos = np.array([jt.motor.Tc[0] for jt in spec.joints], dtype=float)
         self.Tc_neg = np.array([jt.motor.Tc[1] for jt in spec.joints], dtype=float)
         self.armature = self.G ** 2 * self.Jm
-        model.armature = self.armature.copy()
-        self.model = model
-        self.data = model.createData()
-        assert model.nq == model.nv == self.n
+        assert np.array_equal(self.model.armature, self.armature)
+        self.data = self.model.createData()
+        assert self.model.nq == self.model.nv == self.n
 
     # -- input ---------------------------------------------------------------------------------
     def _vec(self, x, name: str) -> np.ndarray:

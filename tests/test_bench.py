@@ -1,4 +1,4 @@
-"""The benchmark (scara_sym/bench.py): a --quick run writes every row (ik and the closed-loop
+"""The benchmark (scara_sym/bench/): a --quick run writes every row (ik and the closed-loop
 simulation included) with positive finite times, prints the ratios and draws the chart; it
 still runs when Pinocchio and roboticstoolbox-python are missing; its own Pinocchio and rtb
 models are the reference model of tests/pinocchio_ref.py. No speed is asserted: times depend
@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import scara_sym
 from scara_sym import bench
 from scara_sym.derive.robot_file import read_robot
 
@@ -25,7 +26,7 @@ HAVE_RTB = importlib.util.find_spec("roboticstoolbox") is not None
 TABLE_ROWS = [("single", q) for q in ("fk", "jacobian", "mass_matrix", "inverse_dynamics", "forward_dynamics", "ik")] \
     + [("batch", q) for q in ("inverse_dynamics", "forward_dynamics", "fk", "jacobian", "mass_matrix", "ik")]
 EXPECTED_ROWS = TABLE_ROWS + [("simulation", "closed_loop")]
-ROBOT_FILES = [Path(bench.__file__).parent / "robots" / "scara_tutorial.toml",
+ROBOT_FILES = [Path(scara_sym.__file__).parent / "robots" / "scara_tutorial.toml",
                HERE / "robots" / "prrr_standard.toml", HERE / "robots" / "twisted_arm.toml"]
 UNITS = {"single": "us per call", "batch": "us per point", "simulation": "us per run"}
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
