@@ -37,39 +37,18 @@ DERIVE_USERS = {"scara_sym.robot", "scara_sym.cli"}
 KNOWN_TO_FIX = {
     # robot's methods call simulate/optimize (the facade calling down: fine); sizing imports robot
     "cycle: optimize robot simulate sizing",
-    "cycle: animation plots",
-    "cycle: bench bench_sim",
-    "private: animation <- plots._AXIS_COLORS",
-    "private: animation <- plots._JOINT_COLOR",
-    "private: animation <- plots._LINK_COLOR",
-    "private: animation <- plots._RAIL_COLOR",
-    "private: animation <- plots._TRAVEL_COLOR",
-    "private: animation <- plots._base_disk",
-    "private: animation <- plots._equal_limits",
-    "private: animation <- plots._joint_vectors",
-    "private: animation <- plots._points3",
-    "private: animation <- plots._reach",
-    "private: animation <- plots._robot_geometry",
-    "private: optimize <- plots._UNITS",
-    "private: optimize <- plots._new_figure",
-    "private: optimize <- plots._save",
-    "private: sizing <- plots._new_figure",
-    "private: sizing <- plots._save",
-    "private: bench <- plots._new_figure",
-    "private: bench <- plots._save",
-    "private: bench_sim <- simulate._steps",
 }
 
 
-def _module_name(path: Path) -> str:
-    folder = path.parent.name
-    pkg = PACKAGES[folder]
-    return pkg if path.stem == "__init__" else f"{pkg}.{path.stem}"
+def _module_name(folder: str, path: Path) -> str:
+    parts = [PACKAGES[folder], *path.relative_to(ROOT / folder).with_suffix("").parts]
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
 def project_modules() -> dict[str, Path]:
-    """Module name -> source file, for every .py file of scara_sym/ and derive/."""
-    return {_module_name(p): p for folder in PACKAGES for p in sorted((ROOT / folder).glob("*.py"))}
+    """Module name -> source file, for every .py file of scara_sym/ and derive/, subpackages included."""
+    return {_module_name(folder, p): p for folder in PACKAGES for p in sorted((ROOT / folder).rglob("*.py"))
+            if "__pycache__" not in p.parts}
 
 
 def _resolve(modules, name: str, where: str) -> str | None:
