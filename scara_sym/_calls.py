@@ -49,6 +49,27 @@ def row_major(f: ca.Function) -> ca.Function:
     return ca.Function(f.name(), ins, [o.T for o in outs], f.name_in(), f.name_out())
 
 
+#: the name of the output `checked` adds
+CHECK = "finite_check"
+
+
+def checked(f: ca.Function) -> ca.Function:
+    """row_major(f) with one more output, CHECK = sum |x| over every element x of every input and
+    output: not finite exactly when some element is not (or when the sum overflows, which the
+    caller tells apart by looking at the elements). One scalar to test instead of every array,
+    so that a NaN in an input the outputs do not depend on (q1 of the SCARA's torques) is still
+    seen. Terms are |x|, never x: no sign, so no term can cancel another when CasADi simplifies
+    the sum (x + (-x) would fold to 0 and hide a NaN); the other outputs' arithmetic is f's."""
+    g = row_major(f)
+    ins = g.sx_in() if g.is_a("SXFunction") else g.mx_in()
+    outs = g.call(ins)
+    terms = ca.vertsplit(ca.fabs(ca.vertcat(*[ca.vec(x) for x in [*ins, *outs]])))
+    while len(terms) > 1:  # pairwise: a chain of additions log2(n) long, not n (latency in a batch)
+        terms = [a + b for a, b in zip(terms[::2], terms[1::2])] + terms[len(terms) & ~1:]
+    total = terms[0]
+    return ca.Function(f.name(), ins, [*outs, total], g.name_in(), [*g.name_out(), CHECK])
+
+
 def _vector(a, shape):
     """a as a float64 array of `shape` if it is one already or a list / tuple of that shape, else None."""
     t = type(a)
@@ -239,13 +260,14 @@ class FastFunction:
         if len(shapes) != len(self.out_shapes) or any(math.prod(s) != sz for s, sz in zip(shapes, self._out_sizes)):
             raise ValueError(f"{self.name}: shapes {shapes} do not fit the outputs {self.out_shapes}")
         self.shapes = shapes
-        self._rm = row_major(f)
-        # one block: the inputs, then the outputs, so that one sum tells whether any is not finite
-        sizes = self.in_sizes + self._out_sizes
+        self._rm = checked(f)  # what the engines evaluate: the outputs row-major, then CHECK
+        self._eng_sizes = [*self._out_sizes, 1]
+        # one block: the inputs, the outputs, then CHECK
+        sizes = self.in_sizes + self._eng_sizes
         self._block = np.zeros(sum(sizes))
         offsets = np.cumsum([0] + sizes).tolist()
         views = [self._block[a:b] for a, b in zip(offsets[:-1], offsets[1:])]
-        self._in, self._out = views[:self.n_in], views[self.n_in:]
+        self._in, self._out, self._check = views[:self.n_in], views[self.n_in:-1], views[-1]
         self._takes = []
         for o, shape in zip(self._out, self.shapes):
             if len(shape) > 1:
@@ -279,7 +301,7 @@ class FastFunction:
             self._use(_Interpreted(self._rm))
         else:
             single, maps = built
-            self._use(_Chunked(single, maps, self.in_sizes, self._out_sizes))
+            self._use(_Chunked(single, maps, self.in_sizes, self._eng_sizes))
 
     def _use_interpreter(self) -> None:
         """Evaluate with the SX virtual machine from now on (the compiled backend failed)."""
@@ -290,7 +312,7 @@ class FastFunction:
         buf, trig = engine.single.buffer()
         for i, a in enumerate(self._in):
             buf.set_arg(i, memoryview(a))
-        for j, o in enumerate(self._out):
+        for j, o in enumerate([*self._out, self._check]):
             buf.set_res(j, memoryview(o))
         self._buf, self._engine = buf, engine
         type(self).__call__ = staticmethod(self._specialised(trig))
@@ -301,9 +323,19 @@ class FastFunction:
 
     # -- one configuration --------------------------------------------------------------------
     def _specialised(self, trig):
-        """The call for this Function's number of inputs: closures over the buffers."""
+        """The call for this Function's number of inputs: closures over the buffers.
+
+        The common case (float64 numpy vectors of the right shapes) costs attribute comparisons,
+        one `b[...] = a` per input (numpy's fastest copy of a small array), the evaluation, one
+        float read and math.isfinite on CHECK (exact: see `checked`) and one copy out."""
         general, diagnose, isfinite = self._general, self._diagnose, math.isfinite
-        block = memoryview(self._block)  # sum() over it: one pass, no list
+        if type(trig) is partial and len(trig.args) == 1 and not trig.keywords:
+            run, arg = trig.func, trig.args[0]  # CasADi's evaluation and its buffer: one call layer less
+        else:
+            run, arg = (lambda _: trig()), None
+        ND, F64, NA, vector = _ND, _F64, _NA, _vector
+        block = memoryview(self._block)
+        last = len(self._block) - 1  # CHECK
         takes = self._takes
         if len(takes) == 1:
             finish = takes[0]
@@ -316,55 +348,55 @@ class FastFunction:
         if n == 1:
             (b0,), (S0,) = self._in, shapes
 
-            def call(a0=_NA, *extra):
-                if type(a0) is _ND and a0.dtype is _F64 and a0.shape == S0 and not extra:
-                    b0[:] = a0
+            def call(a0=NA, *extra):
+                if type(a0) is ND and a0.dtype is F64 and a0.shape == S0 and not extra:
+                    b0[...] = a0
                 else:
-                    x0 = _vector(a0, S0)
+                    x0 = vector(a0, S0)
                     if x0 is None or extra:
                         return general((a0, *extra))
-                    b0[:] = x0
-                trig()
-                if not isfinite(sum(block)):
+                    b0[...] = x0
+                run(arg)
+                if not isfinite(block[last]):
                     diagnose()
                 return finish()
         elif n == 2:
             (b0, b1), (S0, S1) = self._in, shapes
 
-            def call(a0=_NA, a1=_NA, *extra):
-                if (type(a0) is _ND and a0.dtype is _F64 and a0.shape == S0
-                        and type(a1) is _ND and a1.dtype is _F64 and a1.shape == S1 and not extra):
-                    b0[:] = a0
-                    b1[:] = a1
+            def call(a0=NA, a1=NA, *extra):
+                if (type(a0) is ND and a0.dtype is F64 and a0.shape == S0
+                        and type(a1) is ND and a1.dtype is F64 and a1.shape == S1 and not extra):
+                    b0[...] = a0
+                    b1[...] = a1
                 else:
-                    x0, x1 = _vector(a0, S0), _vector(a1, S1)
+                    x0, x1 = vector(a0, S0), vector(a1, S1)
                     if x0 is None or x1 is None or extra:
                         return general((a0, a1, *extra))
-                    b0[:] = x0
-                    b1[:] = x1
-                trig()
-                if not isfinite(sum(block)):
+                    b0[...] = x0
+                    b1[...] = x1
+                run(arg)
+                if not isfinite(block[last]):
                     diagnose()
                 return finish()
         elif n == 3:
             (b0, b1, b2), (S0, S1, S2) = self._in, shapes
 
-            def call(a0=_NA, a1=_NA, a2=_NA, *extra):
-                if (type(a0) is _ND and a0.dtype is _F64 and a0.shape == S0
-                        and type(a1) is _ND and a1.dtype is _F64 and a1.shape == S1
-                        and type(a2) is _ND and a2.dtype is _F64 and a2.shape == S2 and not extra):
-                    b0[:] = a0
-                    b1[:] = a1
-                    b2[:] = a2
+            def call(a0=NA, a1=NA, a2=NA, *extra):
+                if (type(a0) is ND and a0.dtype is F64 and a0.shape == S0
+                        and type(a1) is ND and a1.dtype is F64 and a1.shape == S1
+                        and type(a2) is ND and a2.dtype is F64 and a2.shape == S2 and not extra):
+                    b0[...] = a0
+                    b1[...] = a1
+                    b2[...] = a2
                 else:
-                    x0, x1, x2 = _vector(a0, S0), _vector(a1, S1), _vector(a2, S2)
+                    x0, x1, x2 = vector(a0, S0), vector(a1, S1), vector(a2, S2)
                     if x0 is None or x1 is None or x2 is None or extra:
                         return general((a0, a1, a2, *extra))
-                    b0[:] = x0
-                    b1[:] = x1
-                    b2[:] = x2
-                trig()
-                if not isfinite(sum(block)):
+                    b0[...] = x0
+                    b1[...] = x1
+                    b2[...] = x2
+                run(arg)
+                if not isfinite(block[last]):
                     diagnose()
                 return finish()
         else:
@@ -373,19 +405,19 @@ class FastFunction:
             def call(*args):
                 if len(args) != n:
                     return general(args)
-                xs = [_vector(a, S) for a, S in zip(args, shapes)]
+                xs = [vector(a, S) for a, S in zip(args, shapes)]
                 if any(x is None for x in xs):
                     return general(args)
                 for b, x in zip(bufs, xs):
-                    b[:] = x
-                trig()
-                if not isfinite(sum(block)):
+                    b[...] = x
+                run(arg)
+                if not isfinite(block[last]):
                     diagnose()
                 return finish()
         return call
 
     def _diagnose(self) -> None:
-        """The block's sum is not finite: name a non-finite input or result (else it only overflowed)."""
+        """CHECK is not finite: name a non-finite input or result (else the sum only overflowed)."""
         for name, b in zip(self.in_names, self._in):
             bad = np.flatnonzero(~np.isfinite(b))
             if bad.size:
@@ -435,17 +467,20 @@ class FastFunction:
         if N == 0:
             outs = [np.zeros((0, *shape)) for shape in self.shapes]
             return outs[0] if len(outs) == 1 else tuple(outs)
-        for a in arrays:
-            if not np.isfinite(a).all():
-                _check_finite_inputs(self.name, self.in_names, arrays)
         if self._engine is None:
             self._materialise()
-        outs = self._engine.run(arrays, N, self._out_sizes)
-        result = []
-        for o, shape in zip(outs, self.shapes):
+        *outs, check = self._engine.run(arrays, N, self._eng_sizes)
+        if not math.isfinite(float(np.add.reduce(check, axis=None))):
+            self._diagnose_batch(arrays, outs)
+        result = [o if len(shape) == 1 else o.reshape(N, *shape) for o, shape in zip(outs, self.shapes)]
+        return result[0] if len(result) == 1 else tuple(result)
+
+    def _diagnose_batch(self, arrays, outs) -> None:
+        """The sum of CHECK over the batch is not finite: name the first non-finite input (argument,
+        sample, element), else the first sample with a non-finite result (else it only overflowed)."""
+        _check_finite_inputs(self.name, self.in_names, arrays)
+        for o in outs:
             if not np.isfinite(o).all():
                 bad = int(np.argwhere(~np.isfinite(o))[0][0])
                 raise InputError(f"{self.name}: the result is not finite at sample {bad} for finite inputs "
                                  + ", ".join(f"{n}={a[bad].tolist()}" for n, a in zip(self.in_names, arrays)))
-            result.append(o if len(shape) == 1 else o.reshape(N, *shape))
-        return result[0] if len(result) == 1 else tuple(result)

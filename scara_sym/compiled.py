@@ -269,6 +269,14 @@ _LOADED: dict[str, tuple] = {}
 _LOADED_MAX = 256
 
 
+def _static_helpers(source: str) -> str:
+    """CodeGenerator's C with its small helpers (casadi_sq, casadi_fabs, casadi_fmin, ...) made static.
+    They are written with external linkage, which in a -fPIC library the compiler may not inline
+    (another library could interpose them): every x^2 or |x| would be a call through the PLT,
+    about 1.7 ns each in a batch. Static, they inline to the same arithmetic (the same bits)."""
+    return re.sub(r"^casadi_real (casadi_\w+)\(", r"static casadi_real \1(", source, flags=re.M)
+
+
 def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL_CHUNK)):
     """(single, [(K, mapped), ...]): f and f.map(K, "serial") for each K in `chunks`, as compiled
     Functions (casadi.external) from one library in `folder`, built if missing, rebuilt (with a
@@ -280,7 +288,7 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     cg.add(f)
     for fm in mapped:
         cg.add(fm)
-    source = cg.dump()
+    source = _static_helpers(cg.dump())
     key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
     if key in _LOADED:
         return _LOADED[key]

@@ -19,7 +19,7 @@ from conftest import have_compiler
 
 import scara_sym
 from scara_sym import compiled
-from scara_sym._calls import FastFunction
+from scara_sym._calls import CHECK, FastFunction
 from scara_sym.compiled import CHUNK as K
 from scara_sym.compiled import SMALL_CHUNK as k
 
@@ -343,7 +343,11 @@ def test_two_processes_compiling_at_once(tmp_path, interp):
         np.testing.assert_allclose(np.load(tmp_path / f"tau{i}.npy"), ref, rtol=1e-13, atol=1e-13)
     # the library left behind is valid
     f = ca.external("inverse_dynamics", str(folder / lib))
-    np.testing.assert_allclose(np.array(f(Q[0], QD[0], QDD[0])).ravel(), ref[0], rtol=1e-13, atol=1e-13)
+    got = f(q=Q[0], qd=QD[0], qdd=QDD[0])
+    np.testing.assert_allclose(np.array(got["tau"]).ravel(), ref[0], rtol=1e-13, atol=1e-13)
+    # beside tau, the scalar the single call tests for finiteness: sum |x| over inputs and outputs
+    total = np.abs(np.concatenate([Q[0], QD[0], QDD[0], ref[0]])).sum()
+    np.testing.assert_allclose(float(got[CHECK]), total, rtol=1e-12)
 
 
 # -- falling back to the interpreter ----------------------------------------------------------------------

@@ -72,3 +72,46 @@ def test_errors_share_one_base_class():
     for cls in (scara_sym.RobotFileError, scara_sym.DerivationError, scara_sym.GeneratedCodeError,
                 scara_sym.InputError, scara_sym.UnreachableError):
         assert issubclass(cls, scara_sym.ScaraSymError)
+
+
+def test_nan_in_an_input_the_result_does_not_depend_on_is_refused(scara):
+    # the SCARA's torques do not depend on q1 (its axis is vertical): a check of the result alone
+    # would let this NaN through
+    q = np.array([0.3, -0.7, 0.12, 1.1])
+    z = np.zeros(4)
+    assert np.array_equal(scara.inverse_dynamics(q, z, z), scara.inverse_dynamics(q + [1.0, 0, 0, 0], z, z))
+    bad = q.copy()
+    bad[0] = np.nan
+    with pytest.raises(scara_sym.InputError, match=r"inverse_dynamics: argument 'q' is not finite at element 0"):
+        scara.inverse_dynamics(bad, z, z)
+    Q = np.tile(q, (50, 1))
+    Q[31, 0] = np.inf
+    with pytest.raises(scara_sym.InputError, match=r"argument 'q' is not finite at sample 31, element 0"):
+        scara.inverse_dynamics(Q, np.zeros((50, 4)), np.zeros((50, 4)))
+
+
+ARGS = {"fk": "q", "link_frames": "q", "jacobian": "q", "mass_matrix": "q", "coriolis": "q qd",
+        "gravity_torque": "q", "friction_torque": "qd", "inverse_dynamics": "q qd qdd",
+        "forward_dynamics": "q qd tau", "kinetic_energy": "q qd", "potential_energy": "q"}
+
+
+@pytest.mark.parametrize("method", list(ARGS))
+def test_every_non_finite_input_element_is_named(scara, method):
+    names = ARGS[method].split()
+    good = [np.array([0.3, -0.7, 0.12, 1.1]) for _ in names]
+    for i, name in enumerate(names):
+        for e in range(4):
+            for value in (np.nan, np.inf, -np.inf):
+                args = [a.copy() for a in good]
+                args[i][e] = value
+                with pytest.raises(scara_sym.InputError, match=rf"argument '{name}' is not finite at element {e}"):
+                    getattr(scara, method)(*args)
+
+
+def test_huge_finite_inputs_are_no_error(scara):
+    # every number finite, their sum of magnitudes not: the exact check clears it
+    q = np.array([0.3, -0.7, 1.5e308, 1.1])
+    T = scara.fk(q)
+    assert np.isfinite(T).all()
+    Q = np.tile(q, (3, 1))
+    np.testing.assert_array_equal(scara.fk(Q)[1], T)
