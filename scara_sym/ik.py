@@ -23,6 +23,11 @@ TILT_TOL = 1e-9
 #: joint-limit tolerance (rad or m): a solution this close outside a limit is accepted (clipped)
 LIMIT_TOL = 1e-10
 
+_ND = np.ndarray
+_F64 = np.dtype(np.float64)
+_TWO_PI = 2 * math.pi
+_ORTHO = 1e-6  # |R R^T - I| allowed in a pose's rotation part
+
 
 @dataclass(frozen=True)
 class IKSolutions:
@@ -64,8 +69,8 @@ def poses_to_xyzyaw(pose, tool_down: bool) -> tuple[np.ndarray, np.ndarray, bool
             raise InputError(f"ik: pose {'sample ' + str(bad) + ' ' if batch else ''}has non-finite entries")
         R = T[:, :3, :3]
         err = np.abs(R @ np.transpose(R, (0, 2, 1)) - np.eye(3)).max(axis=(1, 2))
-        if np.any(err > 1e-6):
-            bad = int(np.argmax(err > 1e-6))
+        if np.any(err > _ORTHO):
+            bad = int(np.argmax(err > _ORTHO))
             raise InputError(f"ik: pose {'sample ' + str(bad) + ' ' if batch else ''}has a rotation part that is "
                              f"not orthonormal (R R^T differs from I by {err[bad]:.3g})")
         sign = -1.0 if tool_down else 1.0
@@ -98,8 +103,22 @@ class ScaraIK:
         zs = sorted([g["z0"] + g["signs"][3] * lo, g["z0"] + g["signs"][3] * hi])
         self.z_range = (zs[0], zs[1])
         self.r_range = self._radius_range()
-        self.qlim_list = self.qlim.tolist()
-        self.revolute_set = set(self.revolute)
+        # the single-pose fast path's constants, as plain floats
+        self._tilt_sign = -1.0 if g["tool_down"] else 1.0
+        self._zmin, self._zmax = self.z_range[0] - LIMIT_TOL, self.z_range[1] + LIMIT_TOL
+        (cx, cy), (ux, uy) = g["c0"], g["u3"]
+        l1, l2 = float(g["l1"]), float(g["l2"])
+        self._consts = (float(cx), float(cy), float(ux), float(uy), float(g["psi0"]), l1, l2,
+                        l1 ** 2 + l2 ** 2, 2 * l1 * l2, float(g["b1"]), float(g["b2"]), float(g["z0"]))
+        self._order = tuple(zip([*g["arm"], g["prismatic"]], [float(s) for s in g["signs"]]))
+        self._joint_limits = tuple((j, lo, hi, lo - LIMIT_TOL, hi + LIMIT_TOL, j in self.revolute)
+                                   for j, (lo, hi) in enumerate(self.qlim.tolist()))
+        self._limits_flat = tuple(self.qlim.ravel().tolist())  # a SCARA-family chain has four joints
+        # revolute joints whose range is (about) a turn or more: v +- 2 pi may fit too, when v is near a
+        # limit (1e-9 of slack around the exact test that follows)
+        self._full_turn = tuple((j, hi + LIMIT_TOL - _TWO_PI + 1e-9, lo - LIMIT_TOL + _TWO_PI - 1e-9)
+                                for j, lo, hi, _, _, revolute in self._joint_limits
+                                if revolute and hi - lo + 2 * LIMIT_TOL >= _TWO_PI - 1e-9)
         # every revolute range at most one turn: at most one 2 pi shift fits (the fast paths' case)
         self.narrow_limits = not np.any(np.diff(self.qlim[self.revolute], axis=1) > 2 * math.pi + LIMIT_TOL)
 
@@ -265,71 +284,131 @@ class ScaraIK:
         return cands[pick, np.arange(N)], batch
 
     def _single_pose(self, pose):
-        """(x, y, z, yaw), tilt for ONE pose given as a 4-vector or a 4x4 matrix, in plain floats; None
-        for anything else (a batch, a bad shape: the general path handles and explains those)."""
-        if isinstance(pose, np.ndarray) and pose.dtype == np.float64:
+        """(x, y, z, yaw, tilt) of ONE well-formed pose (a 4-vector or a 4x4 matrix with finite entries
+        and an orthonormal rotation, as poses_to_xyzyaw checks it) in plain floats; None for anything
+        else (a batch, a bad shape or value: the general path handles and explains those)."""
+        t = type(pose)
+        if t is _ND and pose.dtype is _F64:
             P = pose
+        elif (t is tuple or t is list) and len(pose) == 4 and all(type(v) is float or type(v) is int for v in pose):
+            x, y, z, yaw = [float(v) for v in pose]
+            return (x, y, z, yaw, 0.0) if math.isfinite(x + y + z + yaw) else None
         else:
             try:
                 P = np.asarray(pose, dtype=float)
             except (TypeError, ValueError):
                 return None
-        if P.shape == (4,):
+        shape = P.shape
+        if shape == (4,):
             x, y, z, yaw = P.tolist()
-            if not all(map(math.isfinite, (x, y, z, yaw))):
-                return None
-            return (x, y, z, yaw), 0.0
-        if P.shape != (4, 4):
+            return (x, y, z, yaw, 0.0) if math.isfinite(x + y + z + yaw) else None
+        if shape != (4, 4):
             return None
-        (r00, r01, r02, px), (r10, r11, r12, py), (r20, r21, r22, pz), _ = P.tolist()
-        cols = ((r00, r10, r20), (r01, r11, r21), (r02, r12, r22))
-        err = max(abs(sum(a * b for a, b in zip(ci, cj)) - (1.0 if i == j else 0.0))
-                  for i, ci in enumerate(cols) for j, cj in enumerate(cols))
-        if not math.isfinite(err) or err > 1e-6 or not all(map(math.isfinite, (px, py, pz))):
+        r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z, b0, b1, b2, b3 = P.ravel().tolist()
+        # R R^T = I within _ORTHO (a NaN or inf in R fails a comparison); the rest finite
+        if r02 == r12 == r20 == r21 == 0.0 and (r22 == 1.0 or r22 == -1.0):
+            # a rotation about z, as a SCARA's are: the other entries of R R^T - I are exactly 0
+            ok = (-_ORTHO <= r00 * r00 + r01 * r01 - 1.0 <= _ORTHO and -_ORTHO <= r10 * r10 + r11 * r11 - 1.0 <= _ORTHO
+                  and -_ORTHO <= r00 * r10 + r01 * r11 <= _ORTHO)
+        else:
+            ok = (-_ORTHO <= r00 * r00 + r01 * r01 + r02 * r02 - 1.0 <= _ORTHO
+                  and -_ORTHO <= r10 * r10 + r11 * r11 + r12 * r12 - 1.0 <= _ORTHO
+                  and -_ORTHO <= r20 * r20 + r21 * r21 + r22 * r22 - 1.0 <= _ORTHO
+                  and -_ORTHO <= r00 * r10 + r01 * r11 + r02 * r12 <= _ORTHO
+                  and -_ORTHO <= r00 * r20 + r01 * r21 + r02 * r22 <= _ORTHO
+                  and -_ORTHO <= r10 * r20 + r11 * r21 + r12 * r22 <= _ORTHO)
+        if not (ok and math.isfinite(x + y + z + b0 + b1 + b2 + b3)):
             return None
-        sign = -1.0 if self.g["tool_down"] else 1.0
-        tilt = math.acos(max(-1.0, min(1.0, sign * r22)))
-        return (px, py, pz, math.atan2(r10, r00)), tilt
+        c = self._tilt_sign * r22
+        tilt = math.acos(1.0 if c > 1.0 else -1.0 if c < -1.0 else c)
+        return x, y, z, math.atan2(r10, r00), tilt
 
     def _fast_single(self, pose, q_ref):
-        """ik() of one reachable pose with Python floats (a few microseconds); None: use the general path."""
+        """ik() of one reachable pose in plain floats (about a microsecond): the closed form of
+        derive/inverse_kinematics.py (the generated `ik`, whose batch path agrees with this to
+        round-off), branch e = +1 then e = -1. None: use the general path (which explains a failure)."""
         got = self._single_pose(pose)
         if got is None:
             return None
-        X, tilt = got
-        if tilt > TILT_TOL or not (self.z_range[0] - LIMIT_TOL <= X[2] <= self.z_range[1] + LIMIT_TOL):
+        x, y, z, yaw, tilt = got
+        if tilt > TILT_TOL or not self._zmin <= z <= self._zmax:
             return None
-        Q, c, _ = self.fast(np.array(X))
-        if abs(c) > 1 + SINGULAR_TOL:
+        cx, cy, ux, uy, psi0, l1, l2, lsq, two_l1l2, b1, b2, z0 = self._consts
+        theta = yaw - psi0
+        wx, wy = x - cx, y - cy
+        if ux or uy:
+            ct, st = math.cos(theta), math.sin(theta)
+            wx -= ct * ux - st * uy
+            wy -= st * ux + ct * uy
+        c = (wx * wx + wy * wy - lsq) / two_l1l2  # cos B: |c| > 1 is out of reach
+        if not -1.0 - SINGULAR_TOL <= c <= 1.0 + SINGULAR_TOL:
             return None
-        best, best_d = None, math.inf
-        ref = None if q_ref is None else np.asarray(q_ref, dtype=float).tolist()
-        if ref is not None and len(ref) != self.n:
-            return None
-        two_pi = 2 * math.pi
-        for col in (0, 1):
-            q = []
-            for j, v in enumerate(Q[:, col].tolist()):
-                lo, hi = self.qlim_list[j]
-                revolute = j in self.revolute_set
-                if revolute and not (lo - LIMIT_TOL <= v <= hi + LIMIT_TOL):
-                    v += two_pi * math.ceil((lo - LIMIT_TOL - v) / two_pi)
-                if not (lo - LIMIT_TOL <= v <= hi + LIMIT_TOL):
-                    break
-                v = min(max(v, lo), hi)
-                if revolute and ref is not None:
-                    # a full turn of room (limits [-pi, pi]): -pi and pi both fit; the one nearer q_ref
-                    for alt in (v + two_pi, v - two_pi):
-                        if lo - LIMIT_TOL <= alt <= hi + LIMIT_TOL and abs(alt - ref[j]) < abs(v - ref[j]):
-                            v = min(max(alt, lo), hi)
-                q.append(v)
+        c = 1.0 if c > 1.0 else -1.0 if c < -1.0 else c
+        sB, cB, B, phi = l2 * math.sqrt(1.0 - c * c), l1 + c * l2, math.acos(c), math.atan2(wy, wx)
+        (i1, s1), (i2, s2), (i3, s3), (ip, sp) = self._order
+        qp = sp * (z - z0)
+        if q_ref is None:
+            ref = None
+        else:
+            if type(q_ref) is _ND and q_ref.dtype is _F64:
+                ref = q_ref.tolist()
             else:
-                if ref is None:
-                    return np.array(q)
-                d = math.dist(q, ref)
-                if d < best_d:
-                    best, best_d = q, d
+                try:
+                    ref = np.asarray(q_ref, dtype=float).tolist()
+                except (TypeError, ValueError):
+                    return None
+            if type(ref) is not list or len(ref) != self.n:
+                return None
+        lo0, hi0, lo1, hi1, lo2, hi2, lo3, hi3 = self._limits_flat
+        best, best_d = None, math.inf
+        for e in (1.0, -1.0):
+            t1 = phi - math.atan2(e * sB, cB) - b1
+            t2 = e * B - b2 + b1
+            q = [0.0, 0.0, 0.0, 0.0]
+            q[i1], q[i2], q[i3], q[ip] = s1 * t1, s2 * t2, s3 * (theta - t1 - t2), qp
+            if not (ref is None and lo0 <= q[0] <= hi0 and lo1 <= q[1] <= hi1 and lo2 <= q[2] <= hi2
+                    and lo3 <= q[3] <= hi3):  # within the limits: nothing to shift or clip (the common case)
+                q = self._within(q, ref)
+                if q is None:
+                    continue
+            if ref is None:
+                return np.array(q)
+            d = math.dist(q, ref)
+            if d < best_d:
+                best, best_d = q, d
         return None if best is None else np.array(best)
+
+    def _within(self, q, ref):
+        """One branch's q (a list, changed in place) brought into the limits as _within_limits does
+        (a revolute angle outside shifted by 2 pi; within LIMIT_TOL clipped), with each revolute joint
+        that has a full turn of room at the representative nearer ref; None if a joint does not fit."""
+        a, b, c, d = q
+        lo0, hi0, lo1, hi1, lo2, hi2, lo3, hi3 = self._limits_flat
+        if lo0 <= a <= hi0 and lo1 <= b <= hi1 and lo2 <= c <= hi2 and lo3 <= d <= hi3:
+            # within the limits already (the common case): no shift, no clip
+            if ref is None:
+                return q
+            for j, near_lo, near_hi in self._full_turn:
+                if not near_lo < q[j] < near_hi:  # within 1e-9 of a limit: -pi and pi may both fit
+                    break
+            else:
+                return q
+        two_pi = _TWO_PI
+        for j, lo, hi, lo_t, hi_t, revolute in self._joint_limits:
+            v = q[j]
+            if revolute and not lo_t <= v <= hi_t:
+                v += two_pi * math.ceil((lo_t - v) / two_pi)
+            if not lo_t <= v <= hi_t:
+                return None
+            v = lo if v < lo else hi if v > hi else v
+            if revolute and ref is not None:
+                # a full turn of room (limits [-pi, pi]): -pi and pi both fit; the one nearer q_ref
+                r = ref[j]
+                for alt in (v + two_pi, v - two_pi):
+                    if lo_t <= alt <= hi_t and abs(alt - r) < abs(v - r):
+                        v = lo if alt < lo else hi if alt > hi else alt
+            q[j] = v
+        return q
 
     def ik(self, pose, q_ref=None):
         if self.narrow_limits:
