@@ -360,14 +360,22 @@ class ScaraIK:
             if type(ref) is not list or len(ref) != self.n:
                 return None
         lo0, hi0, lo1, hi1, lo2, hi2, lo3, hi3 = self._limits_flat
+        full_turn = self._full_turn
         best, best_d = None, math.inf
         for e in (1.0, -1.0):
             t1 = phi - math.atan2(e * sB, cB) - b1
             t2 = e * B - b2 + b1
             q = [0.0, 0.0, 0.0, 0.0]
             q[i1], q[i2], q[i3], q[ip] = s1 * t1, s2 * t2, s3 * (theta - t1 - t2), qp
-            if not (ref is None and lo0 <= q[0] <= hi0 and lo1 <= q[1] <= hi1 and lo2 <= q[2] <= hi2
-                    and lo3 <= q[3] <= hi3):  # within the limits: nothing to shift or clip (the common case)
+            # within the limits (the common case): nothing to shift or clip, and with q_ref, no joint
+            # with a full turn of room near a limit (where -pi and pi would both fit)
+            inside = lo0 <= q[0] <= hi0 and lo1 <= q[1] <= hi1 and lo2 <= q[2] <= hi2 and lo3 <= q[3] <= hi3
+            if inside and ref is not None:
+                for j, near_lo, near_hi in full_turn:
+                    if not near_lo < q[j] < near_hi:
+                        inside = False
+                        break
+            if not inside:
                 q = self._within(q, ref)
                 if q is None:
                     continue
@@ -382,17 +390,6 @@ class ScaraIK:
         """One branch's q (a list, changed in place) brought into the limits as _within_limits does
         (a revolute angle outside shifted by 2 pi; within LIMIT_TOL clipped), with each revolute joint
         that has a full turn of room at the representative nearer ref; None if a joint does not fit."""
-        a, b, c, d = q
-        lo0, hi0, lo1, hi1, lo2, hi2, lo3, hi3 = self._limits_flat
-        if lo0 <= a <= hi0 and lo1 <= b <= hi1 and lo2 <= c <= hi2 and lo3 <= d <= hi3:
-            # within the limits already (the common case): no shift, no clip
-            if ref is None:
-                return q
-            for j, near_lo, near_hi in self._full_turn:
-                if not near_lo < q[j] < near_hi:  # within 1e-9 of a limit: -pi and pi may both fit
-                    break
-            else:
-                return q
         two_pi = _TWO_PI
         for j, lo, hi, lo_t, hi_t, revolute in self._joint_limits:
             v = q[j]
