@@ -8,6 +8,13 @@ number of inputs (closures over the buffers) whose common case (float64 numpy ve
 right shape) does a type and shape check, one copy per input, the evaluation, one finiteness
 check and one copy out.
 
+The finiteness check is exact and costs one float: the Function evaluated (`checked`) has one
+more output, CHECK = sum |x| over every element of every input and output, which is not finite
+exactly when some element is not (or when the sum overflows; then the elements are looked at
+one by one before anything is raised, so huge finite numbers are no error). Inputs count too:
+the SCARA's torques do not depend on q1, and a NaN there must still be refused. A batch sums
+CHECK over its points (one numpy reduction) instead of testing every array.
+
 Two engines evaluate (see scara_sym.compiled for how one is chosen):
 
 * interpreted: CasADi's SX virtual machine; a batch of N points is one call of `f.map(N)`;
@@ -22,8 +29,8 @@ between calls the compiled maps' buffers point at memory of their own (a buffer 
 pointers; the caller's arrays may be freed).
 
 CasADi stores matrices column-major; the Function evaluated is f with its matrix outputs
-transposed (`row_major`), whose nonzeros are the row-major (numpy C order) entries of f's
-outputs, so no output is transposed in numpy.
+transposed (`row_major`, inside `checked`), whose nonzeros are the row-major (numpy C order)
+entries of f's outputs, so no output is transposed in numpy.
 """
 from __future__ import annotations
 
