@@ -416,9 +416,9 @@ class ScaraIK:
         if fast is not None:
             out, batch = fast
             return out if batch else out[0]
-        return self._per_pose_ik(pose, q_ref)
+        return self.per_pose_ik(pose, q_ref)
 
-    def _per_pose_ik(self, pose, q_ref=None):
+    def per_pose_ik(self, pose, q_ref=None):
         """ik() through solve(): every 2 pi shift within the limits of every branch, the nearest to q_ref
         (the general path: joint limits wider than a turn, and the poses whose failure needs explaining)."""
         results, batch = self.solve(pose)

@@ -338,7 +338,6 @@ class Robot:
             self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY)
         return self._ik_solver
 
-    _scara_ik = closed_form_ik  # the former private name, for robot.py's and bench.py's callers until the merge
 
     def ik_numeric(self, pose, q0=None, mask=(1, 1, 1, 1, 1, 1), tol: float = 1e-10, max_iter: int = 200):
         """Levenberg-Marquardt IK of one 4x4 pose with a task mask (the toolbox's ikine): NumericIKResult
@@ -404,6 +403,8 @@ class Robot:
         independent, [x y rz] for a planar 3R arm, [x y] for a planar 2R arm, rz for a one-joint
         pendulum); when the chain does not tell, an InputError asks for `mask`. A mask other than
         [1 1 1 0 0 1] on a SCARA-family chain uses the numerical solver."""
+        if mask is None and self._ik_solver is not None:  # the closed form, built: the short way
+            return self._ik_solver.ik(pose, q_ref)
         if not self.has_closed_form_ik:
             return self._numeric_ik_or_raise(pose, q_ref, mask)
         if mask is not None:

@@ -46,14 +46,14 @@ def test_every_limit_of_every_joint_single_batch_and_per_pose(family):
     T = family.fk(Q)
     batch = family.ik(T, q_ref=Q)
     np.testing.assert_allclose(batch, Q, atol=1e-9, err_msg="vectorised batch path")
-    per_pose = family._scara_ik._per_pose_ik(T, Q)
+    per_pose = family.closed_form_ik.per_pose_ik(T, Q)
     np.testing.assert_allclose(per_pose, Q, atol=1e-9, err_msg="per-pose path")
     for k, q in enumerate(Q):
         np.testing.assert_allclose(family.ik(T[k], q_ref=q), q, atol=1e-9, err_msg=f"single pose {k}: {q}")
         yaw = math.atan2(T[k][1, 0], T[k][0, 0])
         np.testing.assert_allclose(family.ik([*T[k][:3, 3], yaw], q_ref=q), q, atol=1e-9,
                                    err_msg=f"single (x, y, z, yaw) {k}: {q}")
-        np.testing.assert_allclose(family._scara_ik._per_pose_ik(T[k], q), q, atol=1e-9)
+        np.testing.assert_allclose(family.closed_form_ik.per_pose_ik(T[k], q), q, atol=1e-9)
         # the answer lies within the limits, and is among ik_all's solutions
         assert np.all(batch[k] >= family.qlim[:, 0]) and np.all(batch[k] <= family.qlim[:, 1])
         assert np.abs(family.ik_all(T[k]) - batch[k]).max(axis=1).min() < 1e-9
@@ -66,7 +66,7 @@ def test_three_paths_agree_with_a_reference_near_a_limit(family):
     ref = Q + rng.normal(0, 0.05, Q.shape)
     T = family.fk(Q)
     batch = family.ik(T, q_ref=ref)
-    np.testing.assert_allclose(family._scara_ik._per_pose_ik(T, ref), batch, atol=1e-12)
+    np.testing.assert_allclose(family.closed_form_ik.per_pose_ik(T, ref), batch, atol=1e-12)
     for k in range(len(Q)):
         np.testing.assert_allclose(family.ik(T[k], q_ref=ref[k]), batch[k], atol=1e-12)
         sols = family.ik_all(T[k])
