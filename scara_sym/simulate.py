@@ -72,14 +72,15 @@ import casadi as ca
 import numpy as np
 
 from . import control
+from . import plant as plant_model
 from .errors import InputError, ScaraSymError
+from .plant import FIXED_STEP
 
 __all__ = ["simulate", "SimResult", "LimitEvent", "ClosedLoop", "closed_loop", "plant_step", "SimulationError",
            "JointLimitWarning", "SimulationWarning", "StepStability", "step_stability", "memory_needed",
-           "METHODS", "JOINT_LIMITS", "CHUNK_STEPS", "BLOWUP_FACTOR"]
+           "METHODS", "JOINT_LIMITS", "CHUNK_STEPS", "BLOWUP_FACTOR", "plant_dynamics"]
 
 METHODS = ("tutorial", "euler", "rk4", "cvodes", "idas")
-FIXED_STEP = ("tutorial", "euler", "rk4")
 JOINT_LIMITS = ("report", "stop", "ignore")
 # steps per mapaccum evaluation of a ClosedLoop (module docstring: memory)
 CHUNK_STEPS = 5000
@@ -209,19 +210,9 @@ def _clamp(q, qd, lo, hi):
 def plant_dynamics(robot, coulomb_eps: float | None = None) -> ca.Function:
     """The plant's forward dynamics (q, qd, tau) -> qdd: the robot's own, or with the Coulomb term
     |G| Tc(sign qd) replaced by its smooth approximation of width coulomb_eps [rad/s or m/s]
-    (scara_sym.sizing.coulomb_smooth), for variable-step integrators that dislike the jump:
+    (scara_sym.plant.forward_dynamics), for variable-step integrators that dislike the jump:
     qdd = FD(q, qd, tau + F(qd) - F_smooth(qd))."""
-    fd = robot.functions["forward_dynamics"]
-    if coulomb_eps is None:
-        return fd
-    from .sizing import smooth_friction_function
-
-    eps = _positive(coulomb_eps, "coulomb_eps")
-    n = robot.n
-    q, qd, tau = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("tau", n)
-    F, Fs = robot.functions["friction_torque"], smooth_friction_function(robot, eps)
-    return ca.Function("forward_dynamics_smooth", [q, qd, tau], [fd(q, qd, tau + F(qd) - Fs(qd))],
-                       ["q", "qd", "tau"], ["qdd"])
+    return plant_model.forward_dynamics(robot, None if coulomb_eps is None else _positive(coulomb_eps, "coulomb_eps"))
 
 
 def plant_step(robot, dt: float, method: str = "rk4", joint_limits: str = "report", rtol: float = 1e-8,
@@ -241,21 +232,11 @@ def plant_step(robot, dt: float, method: str = "rk4", joint_limits: str = "repor
     else:
         x, tau = ca.MX.sym("x", 2 * n), ca.MX.sym("tau", n)
     q, qd = x[:n], x[n:]
-    qdd = fd(q, qd, tau)
-    if method == "tutorial":
-        q_next, qd_next = q + qd * dt + qdd * (dt * dt / 2), qd + qdd * dt
-    elif method == "euler":
-        q_next, qd_next = q + qd * dt, qd + qdd * dt
-    elif method == "rk4":
-        def f(xs):
-            return ca.vertcat(xs[n:], fd(xs[:n], xs[n:], tau))
-        k1 = ca.vertcat(qd, qdd)
-        k2 = f(x + (dt / 2) * k1)
-        k3 = f(x + (dt / 2) * k2)
-        k4 = f(x + dt * k3)
-        xn = x + (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4)
+    if method in FIXED_STEP:
+        xn, qdd = plant_model.step(fd, x, tau, dt, method)
         q_next, qd_next = xn[:n], xn[n:]
     elif method in ("cvodes", "idas"):
+        qdd = fd(q, qd, tau)
         xs, us = ca.SX.sym("x", 2 * n), ca.SX.sym("u", n)
         dae = {"x": xs, "u": us, "ode": ca.vertcat(xs[n:], fd(xs[:n], xs[n:], us))}
         opts = {"reltol": float(rtol), "abstol": float(atol)}
@@ -293,8 +274,10 @@ class ClosedLoop:
     evaluates it through numpy buffers; `compile()` swaps in C code (fixed-step methods)."""
 
     def __init__(self, robot, law: control.Law, plant: ca.Function, t: np.ndarray, method: str,
-                 joint_limits: str, description: str):
+                 joint_limits: str, description: str, dynamics: ca.Function | None = None):
         self.robot, self.law, self.plant, self.t = robot, law, plant, t
+        # the plant's own forward dynamics (smooth Coulomb friction or not) for the last sample's qdd
+        self.dynamics = robot.functions["forward_dynamics"] if dynamics is None else dynamics
         self.method, self.joint_limits, self.description = method, joint_limits, description
         self.n, self.N = robot.n, t.shape[0] - 1
         self.nz = law.nz
@@ -330,7 +313,7 @@ class ClosedLoop:
         XZ, TAU, QDD, V = loop(ca.vertcat(X0, Z0), T[:, :N], W[:, :N])
         xN, zN = XZ[:2 * n, N - 1], XZ[2 * n:, N - 1]
         tauN, _ = law.function(T[:, N], xN[:n], xN[n:], zN, W[:law.nw, N])
-        qddN = self.robot.functions["forward_dynamics"](xN[:n], xN[n:], tauN)
+        qddN = self.dynamics(xN[:n], xN[n:], tauN)
         lo, hi = ca.DM(self.robot.qlim[:, 0]), ca.DM(self.robot.qlim[:, 1])
         v0 = X0[:n] - ca.fmin(ca.fmax(X0[:n], lo), hi)
         outs = [ca.horzcat(X0, XZ[:2 * n, :]), ca.horzcat(TAU, tauN), ca.horzcat(QDD, qddN), ca.horzcat(v0, V),
@@ -422,7 +405,7 @@ def closed_loop(robot, controller, dt: float, steps: int, method: str = "rk4", j
     if law.w.shape[0] != t.shape[0]:
         raise InputError(f"closed_loop: {ctrl!r} produced {law.w.shape[0]} input rows for {t.shape[0]} samples")
     plant = plant_step(robot, dt, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-    return ClosedLoop(robot, law, plant, t, method, joint_limits, repr(ctrl))
+    return ClosedLoop(robot, law, plant, t, method, joint_limits, repr(ctrl), plant_dynamics(robot, coulomb_eps))
 
 
 # -------------------------------------------------------------------------------------------------
@@ -682,13 +665,18 @@ def _positive(x, name: str) -> float:
     return v
 
 
-def _steps(t_final: float, dt: float) -> int:
+def steps_of(t_final: float, dt: float) -> int:
+    """N = t_final / dt, which must be a whole number >= 1 (else InputError)."""
     ratio = t_final / dt
     N = round(ratio)
     if N < 1 or abs(ratio - N) > 1e-9 * max(1.0, ratio):
         raise InputError(f"simulate: t_final = {t_final:g} s must be a whole number of steps dt = {dt:g} s "
                          f"(t_final / dt = {ratio:.9g})")
     return int(N)
+
+
+# the old private name, still imported by bench_sim (another part of the restructuring moves it to steps_of)
+_steps = steps_of
 
 
 def _python_loop(robot, controller, plant: ca.Function, t: np.ndarray, q0, qd0):
@@ -806,7 +794,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         raise InputError(f"simulate: compiled must be True, False or 'auto', got {compiled!r}")
     if method in ("cvodes", "idas"):
         rtol, atol = _positive(rtol, "rtol"), _positive(atol, "atol")
-    N = _steps(t_final, dt)
+    N = steps_of(t_final, dt)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     if joint_limits == "stop":
         bad = np.flatnonzero((q0 < lo) | (q0 > hi))

@@ -1,4 +1,4 @@
-"""Motor sizing along a trajectory, and a smooth Coulomb friction for integration and optimisation.
+"""Motor sizing along a trajectory (and, re-exported from scara_sym.plant, the smooth Coulomb friction).
 
     t = np.arange(101) * 0.05                                   # the tutorial's example 6
     q, qd, qdd = quintic([0, 0, 0, 0], [np.pi / 2, -np.pi / 4, 0.1, np.pi / 2], t)
@@ -7,7 +7,7 @@
     report.raise_if_failed()                                    # LimitError naming the joint and the margin
     plot_sizing(report, "sizing.png")
 
-    F = smooth_friction_function(robot, eps=1e-3)               # casadi.Function("friction_smooth", [qd], [F])
+    F = smooth_friction_function(robot, eps=1e-3)               # scara_sym.plant's: casadi.Function("friction_smooth", [qd], [F])
 
 Sizing, per joint j, with the link-side torque (or force) tau_j(t) of inverse dynamics
 (M qdd + C qd + G + F: rotor inertia G^2 Jm qdd and motor friction already included):
@@ -29,12 +29,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InputError, LimitError
-from .robot import DEFAULT_ROBOT
+# the smooth Coulomb friction lives in the plant (shared with simulate and optimize); its
+# documented names stay importable from here
+from .plant import coulomb_exact, coulomb_smooth, coulomb_smooth_casadi, smooth_friction_function
 
 __all__ = ["SizingReport", "size_motors", "plot_sizing", "coulomb_exact", "coulomb_smooth",
            "coulomb_smooth_casadi", "smooth_friction_function"]
 
 _LINK_UNITS = {"R": ("N m", "rad/s"), "P": ("N", "m/s")}  # joint type -> (effort, speed) at the link side
+#: shipped robots whose motor limits are assumptions, not data (the tutorial gives none): size_motors
+#: says so in its notes
+ASSUMED_LIMITS = frozenset({"scara_tutorial"})
 
 
 # -- sizing ---------------------------------------------------------------------------------------
@@ -317,7 +322,7 @@ def size_motors(robot, t, q, qd, qdd, tau=None, rated_torque=None) -> SizingRepo
         if np.any(rated <= 0):
             j = int(np.flatnonzero(rated <= 0)[0])
             raise InputError(f"size_motors: rated_torque of joint {j + 1} must be > 0 N m, got {rated[j]!r}")
-    if robot.name == DEFAULT_ROBOT:
+    if robot.name in ASSUMED_LIMITS:
         notes.append("the tutorial gives no motor limits: the default robot's peak_torque and max_speed are "
                      "assumptions (see its robot file); put your motors' data sheet figures there")
     missing = [f"joint {j + 1}" for j in range(n) if not (np.isfinite(torque_limit[j]) and np.isfinite(speed_limit[j]))]
@@ -413,108 +418,3 @@ def plot_sizing(report: SizingReport, path, title: str = "Motor sizing"):
     fig.suptitle(f"{report.robot_name}: {title} (T = {report.duration:.3g} s; "
                  + ("within the limits" if report.ok else "OVER a limit") + ")", fontsize=11)
     return _save(fig, path)
-
-
-# -- Coulomb friction, exact and smooth -----------------------------------------------------------
-#
-# The exact Coulomb term of the equation of motion (docs/conventions.md), at the link side:
-#     Fc(qd) = |G| (Tc_pos [qd > 0] + Tc_neg [qd < 0]),   Tc_pos >= 0 >= Tc_neg,
-# jumps at qd = 0, which stalls variable-step integrators and breaks gradient-based optimisers.
-# The smooth version used here:
-#     Fc_eps(qd) = |G| tanh(qd/eps) (Tc_pos s_+ + |Tc_neg| s_-),  s_+- = (1 +- tanh(qd/eps)) / 2
-# Why this and not the plain blend |G| (Tc_pos s_+ + Tc_neg s_-): both are C-infinity and reach
-# the exact term away from zero, but the blend is |G| (Tc_pos + Tc_neg) / 2 at rest, a force that
-# pushes a joint at rest and, near qd = 0, can point along the motion (power into the system)
-# when the friction is asymmetric. Fc_eps is 0 at rest and has the sign of qd everywhere
-# (Fc_eps qd >= 0: it only dissipates), it is odd when Tc_neg = -Tc_pos (then it is exactly
-# |G| Tc tanh(qd/eps)), and for qd != 0 the error is below
-#     |Fc_eps - Fc| <= 1.5 |G| max(Tc_pos, |Tc_neg|) (1 - tanh(|qd|/eps)) <= 3 |G| max(..) exp(-2 |qd| / eps),
-# so it converges exponentially in |qd|/eps. eps is a joint speed [rad/s, or m/s]: friction
-# reaches 76 % of its level at |qd| = eps and 99.9 % at 4 eps.
-
-def _check_eps(fname: str, eps) -> float:
-    try:
-        e = float(eps)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: eps must be a positive number (a joint speed), got {eps!r}") from None
-    if not (math.isfinite(e) and e > 0):
-        raise InputError(f"{fname}: eps must be a positive, finite joint speed [rad/s or m/s], got {eps!r}")
-    return e
-
-
-def coulomb_exact(qd, Tc_pos, Tc_neg, G) -> np.ndarray:
-    """The exact Coulomb term |G| (Tc_pos [qd > 0] + Tc_neg [qd < 0]) (0 at qd = 0), broadcast over qd."""
-    qd = np.asarray(qd, dtype=float)
-    return np.abs(np.asarray(G, dtype=float)) * np.where(qd > 0, Tc_pos, np.where(qd < 0, Tc_neg, 0.0))
-
-
-def coulomb_smooth(qd, Tc_pos, Tc_neg, G, eps) -> np.ndarray:
-    """Smooth Coulomb friction |G| tanh(qd/eps) (Tc_pos s_+ + |Tc_neg| s_-), s_+- = (1 +- tanh(qd/eps))/2.
-
-    qd: joint speeds, (n,) or (N, n) (or any shape broadcasting with the parameters); Tc_pos >= 0,
-    Tc_neg <= 0 [N m at the motor shaft], G the gear ratio: scalars or (n,). eps > 0 [rad/s or m/s].
-    Tends to the exact |G| Tc(sign qd) as eps -> 0 for every qd != 0 (error <= 3 |G| max|Tc|
-    exp(-2 |qd| / eps)); 0 at qd = 0; always has the sign of qd (dissipative). Link side, N m or N.
-    """
-    e = _check_eps("coulomb_smooth", eps)
-    qd = np.asarray(qd, dtype=float)
-    th = np.tanh(qd / e)
-    Tp, Tn = np.asarray(Tc_pos, dtype=float), np.asarray(Tc_neg, dtype=float)
-    return np.abs(np.asarray(G, dtype=float)) * th * (Tp * (1 + th) / 2 + np.abs(Tn) * (1 - th) / 2)
-
-
-def _motor_params(robot, p=None):
-    """Per joint (Tc_pos, Tc_neg, G, B) as lists: numbers from robot.params, or entries of a symbol p."""
-    names = list(robot.param_names)
-    src = robot.params if p is None else p
-
-    def get(name):
-        if name not in names:
-            raise InputError(f"{robot.name}: the parameter vector has no {name!r} (names: {', '.join(names[:6])}, ...)")
-        v = src[names.index(name)]
-        return float(v) if p is None else v
-
-    return [tuple(get(f"{x}_{i + 1}") for x in ("Tc_pos", "Tc_neg", "G", "B")) for i in range(robot.n)]
-
-
-def _as_column(qd_sx, n: int, fname: str):
-    import casadi as ca
-
-    if isinstance(qd_sx, (list, tuple)):
-        qd_sx = ca.vertcat(*qd_sx)
-    if not hasattr(qd_sx, "shape") or qd_sx.shape not in ((n, 1), (1, n)) or isinstance(qd_sx, np.ndarray):
-        raise InputError(f"{fname}: qd must be a CasADi SX/MX column of {n} joint speeds, got "
-                         f"{type(qd_sx).__name__} of shape {getattr(qd_sx, 'shape', None)}")
-    return qd_sx if qd_sx.shape == (n, 1) else qd_sx.T
-
-
-def coulomb_smooth_casadi(qd_sx, robot, eps, p=None):
-    """The smooth Coulomb term of coulomb_smooth as a CasADi expression (n, 1) in qd_sx.
-
-    qd_sx: an SX (or MX) column of n joint speeds. Tc_pos_i, Tc_neg_i, G_i come from robot.params
-    (by robot.param_names); pass a symbolic parameter vector p (robot.parametric_functions order)
-    to keep them symbolic. Substitute it for the discontinuous term in simulation and optimisation.
-    """
-    import casadi as ca
-
-    e = _check_eps("coulomb_smooth_casadi", eps)
-    qd_sx = _as_column(qd_sx, robot.n, "coulomb_smooth_casadi")
-    out = []
-    for i, (Tp, Tn, G, _B) in enumerate(_motor_params(robot, p)):
-        th = ca.tanh(qd_sx[i] / e)
-        out.append(ca.fabs(G) * th * (Tp * (1 + th) / 2 + ca.fabs(Tn) * (1 - th) / 2))
-    return ca.vertcat(*out)
-
-
-def smooth_friction_function(robot, eps):
-    """casadi.Function("friction_smooth", [qd], [F]): F = B G^2 qd + smooth Coulomb (coulomb_smooth), (n,).
-
-    The drop-in smooth counterpart of robot.functions["friction_torque"], built from robot.params.
-    """
-    import casadi as ca
-
-    e = _check_eps("smooth_friction_function", eps)
-    qd = ca.SX.sym("qd", robot.n)
-    viscous = ca.vertcat(*[B * G ** 2 * qd[i] for i, (_Tp, _Tn, G, B) in enumerate(_motor_params(robot))])
-    F = viscous + coulomb_smooth_casadi(qd, robot, e)
-    return ca.Function("friction_smooth", [qd], [F], ["qd"], ["F"])

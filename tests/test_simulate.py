@@ -334,3 +334,21 @@ def test_smooth_coulomb_plant_converges_to_the_exact_one(robots):
     assert errs[0] > errs[1] > errs[2] and errs[2] < 5e-4, errs
     cv = simulate(robot, pd, q0, np.zeros(4), 1.0, 1e-2, method="cvodes", coulomb_eps=1e-3, rtol=1e-8, atol=1e-10)
     assert np.abs(cv.q[-1] - exact.q[-1]).max() < 1e-2
+
+
+def test_every_sample_qdd_is_the_smooth_plant_s_own_with_coulomb_eps(robots):
+    """With coulomb_eps the recorded qdd is FD_eps(q_k, qd_k, tau_k) at every sample, the last one
+    included (it was the exact, unsmoothed forward dynamics there)."""
+    from scara_sym.simulate import plant_dynamics
+
+    robot = robots["prrr_standard"]
+    q0 = robot.qlim.mean(axis=1)
+    pd = control.PDGravity([200.0, 50.0, 50.0, 10.0], [20.0, 5.0, 5.0, 1.0], q0 + [0.02, 0.3, -0.2, 0.4])
+    eps = 0.05  # wide: the smooth and the exact Coulomb terms differ well beyond rounding at low speed
+    for method in ("rk4", "cvodes"):
+        res = simulate(robot, pd, q0, np.zeros(4), 0.1, 1e-2, method=method, coulomb_eps=eps)
+        fd_eps = plant_dynamics(robot, eps)
+        want = np.array(fd_eps.map(res.n_samples)(res.q.T, res.qd.T, res.tau.T)).T
+        np.testing.assert_allclose(res.qdd, want, rtol=1e-12, atol=1e-12)
+        exact_last = np.array(robot.functions["forward_dynamics"](res.q[-1], res.qd[-1], res.tau[-1])).ravel()
+        assert np.abs(exact_last - res.qdd[-1]).max() > 1e-6  # the check can tell the two apart
