@@ -254,7 +254,7 @@ def no_solve(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("the solver was called")
 
-    monkeypatch.setattr(opt, "_run", boom)
+    monkeypatch.setattr(opt.transcription, "transcribe", boom)
 
 
 def test_unreachable_via_pose_is_refused_before_solving(tutorial, no_solve):
