@@ -328,3 +328,23 @@ def test_coulomb_friction_robot(robots):
     assert all(v.ok for v in res.violations.values())
     assert res.resim.ok and res.resim.max_deviation < 1e-4
     assert (res.torque_utilisation()[:-1] >= 0.99).mean(axis=0).max() > 0.15
+
+
+def test_a_new_objective_is_one_registry_entry(tutorial, monkeypatch):
+    """The objectives are a registry: an entry (its cost over the transcription's Terms, its value)
+    is all a new one takes; here int sum qd^2 dt over a fixed duration."""
+    import casadi as ca
+
+    from scara_sym.optimize.objectives import REGISTRY, Objective
+
+    def cost(c):
+        return ca.mtimes(ca.sum1(c.qd[:, :c.K] ** 2), c.H.T)
+
+    monkeypatch.setitem(REGISTRY, "speed", Objective("speed", "minimum squared speed", True, cost,
+                                                     lambda duration, value, *_: float(np.array(value).ravel()[0])))
+    res = opt.optimal_trajectory(tutorial, Q0, Q1, "speed", T=1.0, N=20, verbose=False)
+    assert res.success and res.objective == "speed" and res.objective_value > 0
+    assert "minimum squared speed" in res.summary()
+    effort = opt.optimal_trajectory(tutorial, Q0, Q1, "effort", T=1.0, N=20, verbose=False)
+    h = np.diff(effort.t)[:, None]
+    assert res.objective_value <= float((effort.qd[:-1] ** 2 * h).sum()) + 1e-9

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, LimitError
-from .objectives import OBJECTIVES
+from .objectives import REGISTRY
 
 __all__ = ["METHODS", "TrajectoryOptimizationError", "Limits", "Via", "KeepOut", "Phase", "Problem", "joint_label",
            "joint_units", "vector", "positive_per_joint", "keep_out_zones", "check_args", "check_bounded"]
@@ -206,8 +206,8 @@ class Problem:
 
 def check_args(objective, method, N, substeps, coulomb_eps, fname):
     """The arguments every problem shares, else InputError naming `fname`."""
-    if objective not in OBJECTIVES:
-        raise InputError(f"{fname}: objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
+    if objective not in REGISTRY:
+        raise InputError(f"{fname}: objective must be one of {', '.join(REGISTRY)}, got {objective!r}")
     if method not in METHODS:
         raise InputError(f"{fname}: method must be one of {', '.join(METHODS)}, got {method!r}")
     if isinstance(N, bool) or not isinstance(N, (int, np.integer)) or N < 2:
