@@ -64,35 +64,93 @@ class LoopContext:
         return self.robot.n
 
 
-@dataclass
 class Law:
     """A built controller: `function` (t, q, qd, z, w) -> (tau, z_next) (SX, dense columns),
     `w` (K, nw) its exogenous inputs at the context's times, `z0(q0, qd0)` -> (nz,) its start
-    state, `description` one line for people."""
+    state, `description` one line for people (a string, or a callable giving it on first use).
 
-    function: ca.Function
-    w: np.ndarray
-    z0: Callable[[np.ndarray, np.ndarray], np.ndarray]
-    description: str = ""
+    Its numeric parameters (gains, limits) can be inputs instead of constants: `parametric`
+    (t, q, qd, z, w, p) -> (tau, z_next) with their values `p` (n_params,), so that one graph
+    serves every gain set (simulate memoises its loops by that graph). Give either `function` (a
+    law without parameters) or `parametric` and `p`; the other is derived on first use
+    (`function` = parametric with p substituted)."""
+
+    def __init__(self, function: ca.Function | None = None, w: np.ndarray | None = None,
+                 z0: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None, description="", *,
+                 parametric: ca.Function | None = None, p=None):
+        if function is None and parametric is None:
+            raise InputError("Law: give its function (t, q, qd, z, w) or its parametric (t, q, qd, z, w, p)")
+        self._function, self._parametric = function, parametric
+        self.p = np.zeros(0) if p is None else np.asarray(p, dtype=float).reshape(-1)
+        if parametric is not None and parametric.size1_in(5) != self.p.shape[0]:
+            raise InputError(f"Law: {parametric.name()} takes {parametric.size1_in(5)} parameters, "
+                             f"{self.p.shape[0]} given")
+        self.w, self.z0, self._description = w, z0, description
+
+    @property
+    def description(self) -> str:
+        d = self._description
+        if callable(d):
+            self._description = d = d()
+        return d
+
+    @property
+    def function(self) -> ca.Function:
+        """(t, q, qd, z, w) -> (tau, z_next), the parameters fixed at p."""
+        if self._function is None:
+            P = self._parametric
+            args = [ca.SX.sym(P.name_in(i), P.sparsity_in(i)) for i in range(5)]
+            self._function = _law_function(P.name(), *args, *P(*args, ca.DM(self.p)))
+        return self._function
+
+    @property
+    def parametric(self) -> ca.Function:
+        """(t, q, qd, z, w, p) -> (tau, z_next): the law with its parameters as the last input."""
+        if self._parametric is None:
+            f = self._function
+            args = [ca.SX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(5)]
+            self._parametric = _law_function(f.name(), *args, *f(*args), p=ca.SX.sym("p", 0))
+        return self._parametric
+
+    def _any(self) -> ca.Function:
+        return self._function if self._function is not None else self._parametric
 
     @property
     def nz(self) -> int:
-        return self.function.size1_in(3)
+        return self._any().size1_in(3)
 
     @property
     def nw(self) -> int:
-        return self.function.size1_in(4)
+        return self._any().size1_in(4)
+
+    @property
+    def n_params(self) -> int:
+        return self.p.shape[0]
+
+    def __repr__(self):
+        return f"<Law {self._any().name()}: nz = {self.nz}, nw = {self.nw}, {self.n_params} parameters>"
 
 
 def _symbols(n: int, nz: int, nw: int):
     return (ca.SX.sym("t"), ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("z", nz), ca.SX.sym("w", nw))
 
 
-def _law_function(name: str, t, q, qd, z, w, tau, z_next) -> ca.Function:
+def _law_function(name: str, t, q, qd, z, w, tau, z_next, p=None) -> ca.Function:
     # dense outputs: a structurally zero entry (a constant 0 torque) would otherwise never be written
-    return ca.Function(name, [t, q, qd, z, w], [ca.densify(tau), ca.densify(z_next)], ["t", "q", "qd", "z", "w"],
-                       ["tau", "z_next"],
-                       {"cse": True})
+    ins, names = [t, q, qd, z, w], ["t", "q", "qd", "z", "w"]
+    if p is not None:
+        ins, names = ins + [p], names + ["p"]
+    return ca.Function(name, ins, [ca.densify(tau), ca.densify(z_next)], names, ["tau", "z_next"], {"cse": True})
+
+
+def _matrices(p, n: int, count: int):
+    """`count` (n, n) matrices stored column-major one after the other at the start of the symbol p."""
+    return [ca.reshape(p[k * n * n:(k + 1) * n * n], n, n) for k in range(count)]
+
+
+def _stack(*arrays) -> np.ndarray:
+    """Parameter values in the order _matrices (and plain vectors after them) read them: column-major."""
+    return np.concatenate([np.asarray(a, dtype=float).ravel(order="F") for a in arrays])
 
 
 def _no_state(q0, qd0) -> np.ndarray:
@@ -380,14 +438,18 @@ class _Tracking(Controller):
         return Reference.make(self.reference_given, n, f"{self.name}: q_des")
 
     def _pd_parts(self, ctx: LoopContext):
+        """The shared pieces: the gains' values (Kp, Kd), the reference samples w, the symbols, the
+        gains as parameter symbols (Kp_s, Kd_s from p, 2 n^2 entries), e = q_d - q, ed = qd_d - qd."""
         n = ctx.n
         Kp, Kd = self._gains(n)
         ref = self._reference(n)
         w = ref.sample(ctx.t, n)
         t, q, qd, z, wv = _symbols(n, 0, 3 * n)
+        p = ca.SX.sym("p", 2 * n * n)
+        Kp_s, Kd_s = _matrices(p, n, 2)
         q_d, qd_d, qdd_d = wv[:n], wv[n:2 * n], wv[2 * n:]
         e, ed = q_d - q, qd_d - qd
-        return (Kp, Kd, ref, w, t, q, qd, z, wv, q_d, qd_d, qdd_d, e, ed)
+        return (Kp, Kd, w, t, q, qd, z, wv, p, Kp_s, Kd_s, qdd_d, e, ed)
 
     def _describe(self, extra: str = "") -> str:
         kp, kd = _gain_text(self.Kp_given), _gain_text(self.Kd_given)
@@ -409,9 +471,10 @@ class PD(_Tracking):
     name = "PD"
 
     def build(self, ctx: LoopContext) -> Law:
-        Kp, Kd, ref, w, t, q, qd, z, wv, q_d, qd_d, qdd_d, e, ed = self._pd_parts(ctx)
-        tau = ca.mtimes(ca.DM(Kp), e) + ca.mtimes(ca.DM(Kd), ed)
-        return Law(_law_function("pd", t, q, qd, z, wv, tau, z), w, _no_state, repr(self))
+        Kp, Kd, w, t, q, qd, z, wv, p, Kp_s, Kd_s, qdd_d, e, ed = self._pd_parts(ctx)
+        tau = ca.mtimes(Kp_s, e) + ca.mtimes(Kd_s, ed)
+        return Law(None, w, _no_state, self.__repr__, parametric=_law_function("pd", t, q, qd, z, wv, tau, z, p),
+                   p=_stack(Kp, Kd))
 
 
 class PDGravity(_Tracking):
@@ -426,10 +489,11 @@ class PDGravity(_Tracking):
         self.model = model
 
     def build(self, ctx: LoopContext) -> Law:
-        Kp, Kd, ref, w, t, q, qd, z, wv, q_d, qd_d, qdd_d, e, ed = self._pd_parts(ctx)
+        Kp, Kd, w, t, q, qd, z, wv, p, Kp_s, Kd_s, qdd_d, e, ed = self._pd_parts(ctx)
         G = _check_model(self.model, ctx, self.name).functions["gravity_torque"](q)
-        tau = ca.mtimes(ca.DM(Kp), e) + ca.mtimes(ca.DM(Kd), ed) + G
-        return Law(_law_function("pd_gravity", t, q, qd, z, wv, tau, z), w, _no_state, repr(self))
+        tau = ca.mtimes(Kp_s, e) + ca.mtimes(Kd_s, ed) + G
+        return Law(None, w, _no_state, self.__repr__,
+                   parametric=_law_function("pd_gravity", t, q, qd, z, wv, tau, z, p), p=_stack(Kp, Kd))
 
     def __repr__(self):
         return self._describe("" if self.model is None else f", model={self.model!r}")
@@ -452,13 +516,14 @@ class ComputedTorque(_Tracking):
         self.model, self.friction = robot_model, bool(friction)
 
     def build(self, ctx: LoopContext) -> Law:
-        Kp, Kd, ref, w, t, q, qd, z, wv, q_d, qd_d, qdd_d, e, ed = self._pd_parts(ctx)
+        Kp, Kd, w, t, q, qd, z, wv, p, Kp_s, Kd_s, qdd_d, e, ed = self._pd_parts(ctx)
         fn = _check_model(self.model, ctx, self.name).functions
-        v = qdd_d + ca.mtimes(ca.DM(Kd), ed) + ca.mtimes(ca.DM(Kp), e)
+        v = qdd_d + ca.mtimes(Kd_s, ed) + ca.mtimes(Kp_s, e)
         tau = ca.mtimes(fn["mass_matrix"](q), v) + ca.mtimes(fn["coriolis"](q, qd), qd) + fn["gravity_torque"](q)
         if self.friction:
             tau = tau + fn["friction_torque"](qd)
-        return Law(_law_function("computed_torque", t, q, qd, z, wv, tau, z), w, _no_state, repr(self))
+        return Law(None, w, _no_state, self.__repr__,
+                   parametric=_law_function("computed_torque", t, q, qd, z, wv, tau, z, p), p=_stack(Kp, Kd))
 
     def __repr__(self):
         extra = "" if self.model is None else f", model={self.model!r}"
@@ -485,10 +550,14 @@ class PID(_Tracking):
         lim = _per_joint(self.integral_limit, n, "integral_limit", self.name, default=math.inf)
         w = self._reference(n).sample(ctx.t, n)
         t, q, qd, z, wv = _symbols(n, n, 3 * n)
+        p = ca.SX.sym("p", 3 * n * n + n)
+        Kp_s, Ki_s, Kd_s = _matrices(p, n, 3)
+        lim_s = p[3 * n * n:]
         e, ed = wv[:n] - q, wv[n:2 * n] - qd
-        tau = ca.mtimes(ca.DM(Kp), e) + ca.mtimes(ca.DM(Ki), z) + ca.mtimes(ca.DM(Kd), ed)
-        z_next = ca.fmin(ca.fmax(z + e * ctx.dt, ca.DM(-lim)), ca.DM(lim))
-        return Law(_law_function("pid", t, q, qd, z, wv, tau, z_next), w, lambda q0, qd0: np.zeros(n), repr(self))
+        tau = ca.mtimes(Kp_s, e) + ca.mtimes(Ki_s, z) + ca.mtimes(Kd_s, ed)
+        z_next = ca.fmin(ca.fmax(z + e * ctx.dt, -lim_s), lim_s)
+        return Law(None, w, lambda q0, qd0: np.zeros(n), self.__repr__,
+                   parametric=_law_function("pid", t, q, qd, z, wv, tau, z_next, p), p=_stack(Kp, Ki, Kd, lim))
 
     def __repr__(self):
         extra = f", Ki={_gain_text(self.Ki_given)}"
@@ -507,9 +576,9 @@ class ConstantTorque(Controller):
         n = ctx.n
         tau0 = np.zeros(n) if self.tau_given is None else _state_vector(self.tau_given, n, "tau", "ConstantTorque")
         t, q, qd, z, wv = _symbols(n, 0, 0)
-        tau = ca.SX(ca.DM(tau0)) + 0 * q
-        return Law(_law_function("constant_torque", t, q, qd, z, wv, tau, z), np.zeros((len(ctx.t), 0)),
-                   _no_state, repr(self))
+        p = ca.SX.sym("p", n)
+        return Law(None, np.zeros((len(ctx.t), 0)), _no_state, self.__repr__,
+                   parametric=_law_function("constant_torque", t, q, qd, z, wv, p + 0 * q, z, p), p=tau0)
 
     def __repr__(self):
         return "ConstantTorque(0)" if self.tau_given is None else f"ConstantTorque({_fmt(self.tau_given)})"
@@ -548,7 +617,7 @@ class FunctionController(Controller):
         if isinstance(tau, (list, tuple)):
             tau = tau[0]
         return Law(_law_function("user_law", t, q, qd, z, wv, tau, z), np.zeros((len(ctx.t), 0)), _no_state,
-                   repr(self))
+                   self.__repr__)
 
     def __repr__(self):
         return f"FunctionController({self.f.name()})"
@@ -576,9 +645,13 @@ class Saturated(Controller):
         inner = self.inner.build(ctx)
         L = self.torque_limits(ctx.robot)
         t, q, qd, z, wv = _symbols(ctx.n, inner.nz, inner.nw)
-        tau_c, z_next = inner.function(t, q, qd, z, wv)
-        tau = ca.fmin(ca.fmax(tau_c, ca.DM(-L)), ca.DM(L))
-        return Law(_law_function("saturated", t, q, qd, z, wv, tau, z_next), inner.w, inner.z0, repr(self))
+        m = inner.n_params
+        p = ca.SX.sym("p", m + ctx.n)  # the inner law's parameters, then the torque limits
+        tau_c, z_next = inner.parametric(t, q, qd, z, wv, p[:m])
+        tau = ca.fmin(ca.fmax(tau_c, -p[m:]), p[m:])
+        return Law(None, inner.w, inner.z0, self.__repr__,
+                   parametric=_law_function("saturated", t, q, qd, z, wv, tau, z_next, p),
+                   p=np.concatenate([inner.p, L]))
 
     def __repr__(self):
         lim = "motor limits" if self.limits is None else f"limits={self.limits}"
@@ -620,16 +693,18 @@ class Discrete(Controller):
         flags = (np.arange(K) % m == 0).astype(float)[:, None]
         w = np.hstack([flags, inner.w])
         t, q, qd, z, wv = _symbols(n, inner.nz + n, inner.nw + 1)
+        p = ca.SX.sym("p", inner.n_params)
         zi, held = z[:inner.nz], z[inner.nz:]
         flag = wv[0]
-        tau_c, zi_next = inner.function(t, q, qd, zi, wv[1:])
+        tau_c, zi_next = inner.parametric(t, q, qd, zi, wv[1:], p)
         tau = ca.if_else(flag > 0.5, tau_c, held)
         z_next = ca.vertcat(ca.if_else(flag > 0.5, zi_next, zi), tau)
 
         def z0(q0, qd0):
             return np.concatenate([inner.z0(q0, qd0), np.zeros(n)])
 
-        return Law(_law_function("discrete", t, q, qd, z, wv, tau, z_next), w, z0, repr(self))
+        return Law(None, w, z0, self.__repr__, parametric=_law_function("discrete", t, q, qd, z, wv, tau, z_next, p),
+                   p=inner.p)
 
     def __repr__(self):
         return f"Discrete({self.inner!r}, rate={self.rate:g} Hz)"
@@ -685,6 +760,7 @@ class Sensor(Controller):
         diff = self.velocity == "difference"
         nz_own = n if diff else 0
         t, q, qd, z, wv = _symbols(n, inner.nz + nz_own, inner.nw + 2 * n)
+        p = ca.SX.sym("p", inner.n_params)
         quantise = ca.Function("quantise", [q], [_quantise(q, res)])
         q_meas = quantise(q) + wv[:n]
         if diff:
@@ -692,7 +768,7 @@ class Sensor(Controller):
             qd_meas = (q_meas - prev) / ctx.dt
         else:
             qd_meas = qd + wv[n:2 * n]
-        tau, zi_next = inner.function(t, q_meas, qd_meas, z[:inner.nz], wv[2 * n:])
+        tau, zi_next = inner.parametric(t, q_meas, qd_meas, z[:inner.nz], wv[2 * n:], p)
         z_next = ca.vertcat(zi_next, q_meas) if diff else zi_next
         w = np.hstack([noise, inner.w])
 
@@ -702,7 +778,8 @@ class Sensor(Controller):
             own = np.array(quantise(q0), dtype=float).reshape(-1) if diff else np.zeros(0)
             return np.concatenate([inner.z0(q0, qd0), own])
 
-        return Law(_law_function("sensor", t, q, qd, z, wv, tau, z_next), w, z0, repr(self))
+        return Law(None, w, z0, self.__repr__, parametric=_law_function("sensor", t, q, qd, z, wv, tau, z_next, p),
+                   p=inner.p)
 
     def __repr__(self):
         parts = [repr(self.inner)]
