@@ -80,7 +80,7 @@ class Law:
                  parametric: ca.Function | None = None, p=None):
         if function is None and parametric is None:
             raise InputError("Law: give its function (t, q, qd, z, w) or its parametric (t, q, qd, z, w, p)")
-        self._function, self._parametric = function, parametric
+        self._function, self._parametric, self._structure = function, parametric, None
         self.p = np.zeros(0) if p is None else np.asarray(p, dtype=float).reshape(-1)
         if parametric is not None and parametric.size1_in(5) != self.p.shape[0]:
             raise InputError(f"Law: {parametric.name()} takes {parametric.size1_in(5)} parameters, "
@@ -112,6 +112,14 @@ class Law:
             self._parametric = _law_function(f.name(), *args, *f(*args), p=ca.SX.sym("p", 0))
         return self._parametric
 
+    @property
+    def structure(self) -> str:
+        """The parametric graph, serialised: equal for laws that differ only in their parameters
+        and inputs (the key simulate memoises its loops by)."""
+        if self._structure is None:
+            self._structure = self.parametric.serialize()
+        return self._structure
+
     def _any(self) -> ca.Function:
         return self._function if self._function is not None else self._parametric
 
@@ -140,7 +148,7 @@ def _law_function(name: str, t, q, qd, z, w, tau, z_next, p=None) -> ca.Function
     ins, names = [t, q, qd, z, w], ["t", "q", "qd", "z", "w"]
     if p is not None:
         ins, names = ins + [p], names + ["p"]
-    return ca.Function(name, ins, [ca.densify(tau), ca.densify(z_next)], names, ["tau", "z_next"], {"cse": True})
+    return ca.Function(name, ins, [ca.densify(tau), ca.densify(z_next)], names, ["tau", "z_next"])
 
 
 def _matrices(p, n: int, count: int):
@@ -166,7 +174,7 @@ class Controller:
     def torque(self, robot, q, qd, t: float = 0.0, dt: float = 0.01) -> np.ndarray:
         """The torque (n,) this controller commands at its first evaluation, at time t in state
         (q, qd) (its internal state at the start; a Discrete controller samples there)."""
-        q, qd = _state_vector(q, robot.n, "q", "torque"), _state_vector(qd, robot.n, "qd", "torque")
+        q, qd = state_vector(q, robot.n, "q", "torque"), state_vector(qd, robot.n, "qd", "torque")
         law = self.build(LoopContext(robot, float(dt), np.array([float(t)])))
         tau, _ = law.function(float(t), q, qd, law.z0(q, qd), law.w[0])
         return np.array(tau, dtype=float).reshape(-1)
@@ -190,7 +198,8 @@ def as_controller(obj) -> Controller | None:
 # -------------------------------------------------------------------------------------------------
 # input checks
 
-def _state_vector(x, n: int, name: str, who: str) -> np.ndarray:
+def state_vector(x, n: int, name: str, who: str) -> np.ndarray:
+    """x as n finite floats (n,), else InputError naming `who` and `name`."""
     try:
         arr = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
@@ -574,7 +583,7 @@ class ConstantTorque(Controller):
 
     def build(self, ctx: LoopContext) -> Law:
         n = ctx.n
-        tau0 = np.zeros(n) if self.tau_given is None else _state_vector(self.tau_given, n, "tau", "ConstantTorque")
+        tau0 = np.zeros(n) if self.tau_given is None else state_vector(self.tau_given, n, "tau", "ConstantTorque")
         t, q, qd, z, wv = _symbols(n, 0, 0)
         p = ca.SX.sym("p", n)
         return Law(None, np.zeros((len(ctx.t), 0)), _no_state, self.__repr__,

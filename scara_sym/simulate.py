@@ -66,6 +66,8 @@ import os
 import sys
 import time
 import warnings
+import weakref
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -84,6 +86,9 @@ METHODS = ("tutorial", "euler", "rk4", "cvodes", "idas")
 JOINT_LIMITS = ("report", "stop", "ignore")
 # steps per mapaccum evaluation of a ClosedLoop (module docstring: memory)
 CHUNK_STEPS = 5000
+# a run whose samples with this many controller inputs and states (each) fit the memory limit builds
+# its controller's inputs at once; a longer one first asks a two-sample build for their width
+PROBE_WIDTH = 256
 # a state this many joint ranges (at least this many rad or m) beyond the limits, or moving this many
 # ranges per second, is a diverged integration, not a motion (module docstring: stability)
 BLOWUP_FACTOR = 1e6
@@ -260,72 +265,155 @@ def plant_step(robot, dt: float, method: str = "rk4", joint_limits: str = "repor
                        ["x_next", "qdd", "v"])
 
 
-class ClosedLoop:
-    """The closed loop of one controller and one plant over N steps. `function` is one CasADi
-    Function (x0 (2n), z0 (nz), t (1, L+1), w (nw, L+1)) -> (x (2n, L+1), tau (n, L+1),
-    qdd (n, L+1), v (n, L+1), z (nz, L+1)) over a chunk of L = min(N, CHUNK_STEPS) steps: the
-    step Function mapaccum'd over L steps plus the controller's evaluation at the chunk's last
-    sample. A run of N <= CHUNK_STEPS steps is one call of it; a longer one evaluates it chunk
-    after chunk, carrying the state (x, z) from each chunk's last sample to the next chunk's first
-    (a last, shorter chunk has its own Function), straight into the result arrays: the same
-    samples as one N-step call, bit for bit, at a memory cost that does not grow with N beyond
-    the arrays themselves (CasADi's mapaccum is an MX graph of about 2.8 kB a step: one call over
-    1e6 steps took 5.4 GB and 40 s to build). Build it with `closed_loop`; `run(q0, qd0)`
-    evaluates it through numpy buffers; `compile()` swaps in C code (fixed-step methods)."""
+class LoopFunctions:
+    """The Functions of one loop structure, shared by every ClosedLoop of that structure (simulate
+    memoises them, see loop_functions): `function` (x0 (2n), z0 (nz), t (1, L+1), w (nw, L+1),
+    p (np)) -> (x (2n, L+1), tau, qdd, v (n, L+1), z (nz, L+1)) over a chunk of L steps, the law's
+    parameters p an input; `tail_function` the same over the last, shorter chunk (None if none);
+    `compiled`: their C versions once built ((single, tail), engine), else None."""
 
-    def __init__(self, robot, law: control.Law, plant: ca.Function, t: np.ndarray, method: str,
-                 joint_limits: str, description: str, dynamics: ca.Function | None = None):
+    def __init__(self, robot, law: control.Law, plant: ca.Function, dynamics: ca.Function, N: int, method: str):
+        self.robot, self.method, self.N = robot, method, N
+        self.n, self.nz = robot.n, law.nz
+        self.nw = max(law.nw, 1)  # one dummy input row where the controller has none: inputs non-empty
+        self.np = max(law.n_params, 1)  # likewise one dummy parameter
+        self.L = min(N, CHUNK_STEPS)
+        self.function = self._build(law, plant, dynamics, self.L)
+        tail = N % self.L
+        self.tail_function = self._build(law, plant, dynamics, tail) if tail else None
+        self.compiled = None
+
+    def _build(self, law, plant, dynamics, N: int) -> ca.Function:
+        n, nz, nw, npar = self.n, self.nz, self.nw, self.np
+        sym = ca.SX if plant.is_a("SXFunction") else ca.MX
+        xz, tk, wk, pk = sym.sym("xz", 2 * n + nz), sym.sym("t"), sym.sym("w", nw), sym.sym("p", npar)
+        x, z = xz[:2 * n], xz[2 * n:]
+        tau, z_next = law.parametric(tk, x[:n], x[n:], z, wk[:law.nw], pk[:law.n_params])
+        x_next, qdd, v = plant(x, tau)
+        step = ca.Function("step", [xz, tk, wk, pk],
+                           [ca.densify(o) for o in (ca.vertcat(x_next, z_next), tau, qdd, v)],
+                           ["xz", "t", "w", "p"], ["xz_next", "tau", "qdd", "v"], {"cse": True} if sym is ca.SX else {})
+        loop = step.mapaccum("loop", N)
+        X0, Z0 = ca.MX.sym("x0", 2 * n), ca.MX.sym("z0", nz)
+        T, W, P = ca.MX.sym("t", 1, N + 1), ca.MX.sym("w", nw, N + 1), ca.MX.sym("p", npar)
+        XZ, TAU, QDD, V = loop(ca.vertcat(X0, Z0), T[:, :N], W[:, :N], P)  # p: the same every step
+        xN, zN = XZ[:2 * n, N - 1], XZ[2 * n:, N - 1]
+        tauN, _ = law.parametric(T[:, N], xN[:n], xN[n:], zN, W[:law.nw, N], P[:law.n_params])
+        qddN = dynamics(xN[:n], xN[n:], tauN)
+        lo, hi = ca.DM(self.robot.qlim[:, 0]), ca.DM(self.robot.qlim[:, 1])
+        v0 = X0[:n] - ca.fmin(ca.fmax(X0[:n], lo), hi)
+        outs = [ca.horzcat(X0, XZ[:2 * n, :]), ca.horzcat(TAU, tauN), ca.horzcat(QDD, qddN), ca.horzcat(v0, V),
+                ca.horzcat(Z0, XZ[2 * n:, :])]
+        return ca.Function("closed_loop" if N == self.L else "closed_loop_tail", [X0, Z0, T, W, P],
+                           [ca.densify(o) for o in outs], ["x0", "z0", "t", "w", "p"], ["x", "tau", "qdd", "v", "z"])
+
+    def compile(self, strict: bool):
+        """((single, tail) compiled Functions, engine label), built once through scara_sym.compiled's
+        backend (its compiler, cache and fallback policy), or None (non-strict: not available)."""
+        if self.compiled is not None:
+            return self.compiled
+        from . import compiled as cmod
+
+        backend = cmod.select_backend("compiled" if strict else "auto")
+        if backend.kind != "compiled":
+            return None
+        built = [backend.build(f) if f is not None else (None, []) for f in (self.function, self.tail_function)]
+        if any(b is None for b in built):
+            return None
+        self.compiled = ((built[0][0], built[1][0]), f"casadi mapaccum, compiled ({backend.compiler.label})")
+        return self.compiled
+
+
+# (robot) -> {structure key: LoopFunctions}, least recently used first; at most MEMO_SIZE per robot
+_MEMO: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+#: loop structures kept per robot (each a few hundred kB of graph, and its compiled library when used)
+MEMO_SIZE = 16
+
+
+def loop_functions(robot, law: control.Law, dt: float, N: int, method: str = "rk4", joint_limits: str = "report",
+                   rtol: float = 1e-8, atol: float = 1e-10, integrator_options: dict | None = None,
+                   coulomb_eps: float | None = None) -> LoopFunctions:
+    """The LoopFunctions of `law` on `robot` for N steps of dt, built once per structure and memoised:
+    the key is the law's parametric graph (so new gains, targets, noise samples or initial states
+    reuse it), the method, dt, N (and CHUNK_STEPS), the joint-limit handling and the integrator's
+    settings."""
+    key = (law.structure, law.nw, law.nz, float(dt), int(N), CHUNK_STEPS, method, joint_limits,
+           float(rtol), float(atol), repr(sorted((integrator_options or {}).items())),
+           None if coulomb_eps is None else float(coulomb_eps))
+    memo = _MEMO.setdefault(robot, OrderedDict())
+    fns = memo.get(key)
+    if fns is not None:
+        memo.move_to_end(key)
+        return fns
+    plant = plant_step(robot, dt, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
+    fns = LoopFunctions(robot, law, plant, plant_dynamics(robot, coulomb_eps), int(N), method)
+    memo[key] = fns
+    while len(memo) > MEMO_SIZE:
+        memo.popitem(last=False)
+    return fns
+
+
+class ClosedLoop:
+    """The closed loop of one controller and one plant over N steps: the (memoised) LoopFunctions of
+    its structure with this controller's inputs (its parameters p, its input rows w, the times t).
+    `function` is one CasADi Function (x0 (2n), z0 (nz), t (1, L+1), w (nw, L+1)) -> (x (2n, L+1),
+    tau (n, L+1), qdd (n, L+1), v (n, L+1), z (nz, L+1)) over a chunk of L = min(N, CHUNK_STEPS)
+    steps, the parameters fixed at p: the step Function mapaccum'd over L steps plus the
+    controller's evaluation at the chunk's last sample. A run of N <= CHUNK_STEPS steps is one call
+    of it; a longer one evaluates it chunk after chunk, carrying the state (x, z) from each chunk's
+    last sample to the next chunk's first (a last, shorter chunk has its own Function), straight
+    into the result arrays: the same samples as one N-step call, bit for bit, at a memory cost that
+    does not grow with N beyond the arrays themselves (CasADi's mapaccum is an MX graph of about
+    2.8 kB a step: one call over 1e6 steps took 5.4 GB and 40 s to build). Build it with
+    `closed_loop`; `run(q0, qd0)` evaluates it through numpy buffers; `compile()` swaps in C code
+    (fixed-step methods)."""
+
+    def __init__(self, robot, law: control.Law, plant: ca.Function | None, t: np.ndarray, method: str,
+                 joint_limits: str, description: str, dynamics: ca.Function | None = None,
+                 functions: LoopFunctions | None = None):
         self.robot, self.law, self.plant, self.t = robot, law, plant, t
-        # the plant's own forward dynamics (smooth Coulomb friction or not) for the last sample's qdd
-        self.dynamics = robot.functions["forward_dynamics"] if dynamics is None else dynamics
         self.method, self.joint_limits, self.description = method, joint_limits, description
         self.n, self.N = robot.n, t.shape[0] - 1
         self.nz = law.nz
-        # one dummy input row where the controller has none: every mapaccum input is non-empty
+        if functions is None:
+            dynamics = robot.functions["forward_dynamics"] if dynamics is None else dynamics
+            functions = LoopFunctions(robot, law, plant, dynamics, self.N, method)
+        self.functions = functions
+        self.L = functions.L
         self.w = law.w if law.nw > 0 else np.zeros((t.shape[0], 1))
-        self.L = min(self.N, CHUNK_STEPS)
-        self.function = self._build(self.L)
-        tail = self.N % self.L
-        self.tail_function = self._build(tail) if tail else None
+        self.p = law.p if law.n_params > 0 else np.zeros(1)
         self.engine = "casadi mapaccum, interpreted (SX virtual machine)"
-        self._evaluate, self._evaluate_tail = self.function, self.tail_function
+        self._evaluate, self._evaluate_tail = functions.function, functions.tail_function
+        self._fixed = {}
+
+    def _with_p(self, f: ca.Function | None) -> ca.Function | None:
+        if f is None:
+            return None
+        if f.name() not in self._fixed:
+            args = [ca.MX.sym(f.name_in(i), f.sparsity_in(i)) for i in range(4)]
+            self._fixed[f.name()] = ca.Function(f.name(), args, f(*args, ca.DM(self.p)), f.name_in()[:4],
+                                                f.name_out())
+        return self._fixed[f.name()]
+
+    @property
+    def function(self) -> ca.Function:
+        """(x0, z0, t, w) -> (x, tau, qdd, v, z) over a chunk, the controller's parameters fixed."""
+        return self._with_p(self.functions.function)
+
+    @property
+    def tail_function(self) -> ca.Function | None:
+        return self._with_p(self.functions.tail_function)
 
     @property
     def chunks(self) -> int:
         """How many calls a run takes: ceil(N / L)."""
         return -(-self.N // self.L)
 
-    def _build(self, N: int) -> ca.Function:
-        n, nz, law, plant = self.n, self.nz, self.law, self.plant
-        nw = self.w.shape[1]
-        sym = ca.SX if plant.is_a("SXFunction") else ca.MX
-        xz, tk, wk = sym.sym("xz", 2 * n + nz), sym.sym("t"), sym.sym("w", nw)
-        x, z = xz[:2 * n], xz[2 * n:]
-        w_law = wk[:law.nw]
-        tau, z_next = law.function(tk, x[:n], x[n:], z, w_law)
-        x_next, qdd, v = plant(x, tau)
-        step = ca.Function("step", [xz, tk, wk], [ca.densify(o) for o in (ca.vertcat(x_next, z_next), tau, qdd, v)],
-                           ["xz", "t", "w"], ["xz_next", "tau", "qdd", "v"],
-                           {"cse": True} if sym is ca.SX else {})
-        loop = step.mapaccum("loop", N)
-        X0, Z0 = ca.MX.sym("x0", 2 * n), ca.MX.sym("z0", nz)
-        T, W = ca.MX.sym("t", 1, N + 1), ca.MX.sym("w", nw, N + 1)
-        XZ, TAU, QDD, V = loop(ca.vertcat(X0, Z0), T[:, :N], W[:, :N])
-        xN, zN = XZ[:2 * n, N - 1], XZ[2 * n:, N - 1]
-        tauN, _ = law.function(T[:, N], xN[:n], xN[n:], zN, W[:law.nw, N])
-        qddN = self.dynamics(xN[:n], xN[n:], tauN)
-        lo, hi = ca.DM(self.robot.qlim[:, 0]), ca.DM(self.robot.qlim[:, 1])
-        v0 = X0[:n] - ca.fmin(ca.fmax(X0[:n], lo), hi)
-        outs = [ca.horzcat(X0, XZ[:2 * n, :]), ca.horzcat(TAU, tauN), ca.horzcat(QDD, qddN), ca.horzcat(v0, V),
-                ca.horzcat(Z0, XZ[2 * n:, :])]
-        return ca.Function("closed_loop" if N == self.L else "closed_loop_tail", [X0, Z0, T, W],
-                           [ca.densify(o) for o in outs], ["x0", "z0", "t", "w"], ["x", "tau", "qdd", "v", "z"])
-
     def compile(self, strict: bool = True) -> bool:
-        """Evaluate through C code of `function` (and of the last chunk's, if any) (scara_sym.compiled's
-        compiler and cache; built once per distinct loop, about 0.2-1 s each). Fixed-step methods only
-        (SUNDIALS is not code-generated). True when compiled; strict=False returns False instead of
-        raising CompileError."""
+        """Evaluate through C code of the loop's Functions (scara_sym.compiled's backend: its compiler,
+        cache and fallback policy; built once per loop structure, about 0.2-1 s each, then loaded).
+        Fixed-step methods only (SUNDIALS is not code-generated). True when compiled; strict=False
+        returns False instead of raising CompileError (after the backend's warning, if any)."""
         from . import compiled as cmod
 
         if self.method not in FIXED_STEP:
@@ -333,25 +421,17 @@ class ClosedLoop:
                 raise cmod.CompileError(f"simulate: the {self.method} loop cannot be compiled (the SUNDIALS "
                                         f"integrators are not code-generated); use a fixed-step method")
             return False
-        try:
-            compiler = cmod.find_compiler()
-            single, _ = cmod.build(self.function, compiler, cmod.cache_folder(), chunks=(1,))
-            tail = None
-            if self.tail_function is not None:
-                tail, _ = cmod.build(self.tail_function, compiler, cmod.cache_folder(), chunks=(1,))
-        except cmod.CompileError:
-            if strict:
-                raise
+        done = self.functions.compile(strict)
+        if done is None:
             return False
-        self._evaluate, self._evaluate_tail = single, tail
-        self.engine = f"casadi mapaccum, compiled ({compiler.label})"
+        (self._evaluate, self._evaluate_tail), self.engine = done
         return True
 
     def run(self, q0, qd0, z0=None):
         """Evaluate the loop from (q0, qd0): (x (N+1, 2n), tau, qdd, v (N+1, n), z (N+1, nz))."""
         n, N, L = self.n, self.N, self.L
-        x0 = np.concatenate([control._state_vector(q0, n, "q0", "ClosedLoop.run"),
-                             control._state_vector(qd0, n, "qd0", "ClosedLoop.run")])
+        x0 = np.concatenate([control.state_vector(q0, n, "q0", "ClosedLoop.run"),
+                             control.state_vector(qd0, n, "qd0", "ClosedLoop.run")])
         z0 = np.asarray(self.law.z0(x0[:n], x0[n:]) if z0 is None else z0, dtype=float).reshape(-1)
         if z0.shape != (self.nz,):
             raise InputError(f"simulate: the controller's start state must have {self.nz} entries, got {z0.shape}")
@@ -359,6 +439,7 @@ class ClosedLoop:
         # a chunk's samples [s, s + L] are the contiguous rows s..s+L of each array
         t_all = np.ascontiguousarray(self.t, dtype=float)
         w_all = np.ascontiguousarray(self.w, dtype=float)
+        p = np.ascontiguousarray(self.p, dtype=float)
         outs = [np.empty((N + 1, r)) for r in (2 * n, n, n, n, self.nz)]
         X, V, Z = outs[0], outs[3], outs[4]
         x_in, z_in = x0.copy(), z0.copy()
@@ -369,7 +450,7 @@ class ClosedLoop:
             if steps not in buffers:
                 buffers[steps] = f.buffer()
             buf, trig = buffers[steps]
-            ins = [x_in, z_in, t_all[s:s + steps + 1], w_all[s:s + steps + 1]]
+            ins = [x_in, z_in, t_all[s:s + steps + 1], w_all[s:s + steps + 1], p]
             for i, a in enumerate(ins):
                 buf.set_arg(i, memoryview(a.reshape(-1)))
             for j, o in enumerate(outs):
@@ -404,8 +485,8 @@ def closed_loop(robot, controller, dt: float, steps: int, method: str = "rk4", j
     law = ctrl.build(control.LoopContext(robot, float(dt), t))
     if law.w.shape[0] != t.shape[0]:
         raise InputError(f"closed_loop: {ctrl!r} produced {law.w.shape[0]} input rows for {t.shape[0]} samples")
-    plant = plant_step(robot, dt, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-    return ClosedLoop(robot, law, plant, t, method, joint_limits, repr(ctrl), plant_dynamics(robot, coulomb_eps))
+    fns = loop_functions(robot, law, dt, steps, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
+    return ClosedLoop(robot, law, None, t, method, joint_limits, law.description, functions=fns)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -453,17 +534,21 @@ def _bytes(b: float) -> str:
     return f"{b:.0f} B"
 
 
-def _check_memory(N: int, n: int, nw: int, nz: int, t_final: float, dt: float, max_memory) -> None:
+def _memory_budget(max_memory) -> tuple[float, str]:
+    """The limit [bytes] a run may hold and what it is (max_memory, or the default)."""
     if max_memory is None:
-        limit, what = _memory_limit()
-    else:
-        try:
-            limit = float(max_memory)
-        except (TypeError, ValueError):
-            raise InputError(f"simulate: max_memory must be a number of bytes, got {max_memory!r}") from None
-        if not limit > 0:
-            raise InputError(f"simulate: max_memory must be a positive number of bytes, got {max_memory!r}")
-        what = "max_memory"
+        return _memory_limit()
+    try:
+        limit = float(max_memory)
+    except (TypeError, ValueError):
+        raise InputError(f"simulate: max_memory must be a number of bytes, got {max_memory!r}") from None
+    if not limit > 0:
+        raise InputError(f"simulate: max_memory must be a positive number of bytes, got {max_memory!r}")
+    return limit, "max_memory"
+
+
+def _check_memory(N: int, n: int, nw: int, nz: int, t_final: float, dt: float, budget: tuple[float, str]) -> None:
+    limit, what = budget
     need = memory_needed(N, n, nw, nz)
     if need > limit:
         per = (need - memory_needed(0, n, nw, nz)) / max(N, 1)
@@ -577,20 +662,55 @@ def step_stability(robot, controller, dt: float, method: str, q0, qd0, t0: float
     ctrl = control.as_controller(controller)
     if ctrl is None:
         return None
-    n = robot.n
     core, m = _core(ctrl, dt)
+    law = _build_or_none(core, control.LoopContext(robot, dt * m, np.array([float(t0)])))
+    return None if law is None else _stability(robot, law, m, dt, method, q0, qd0, t0)
+
+
+def _build_or_none(controller, ctx):
     try:
-        law = core.build(control.LoopContext(robot, dt * m, np.array([float(t0)])))
-        q, qd, u = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("u", n)
-        x = ca.vertcat(q, qd)
+        return controller.build(ctx)
+    except (RuntimeError, NotImplementedError, TypeError, ValueError):
+        return None
+
+
+# (robot) -> {law structure: its linearisation Function}, least recently used first
+_LINEARISED: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _linearised(robot, law: control.Law) -> ca.Function:
+    """(x, u, t, z, w, p) -> (tau, d tau/dx, d qdd/dx, d qdd/du) of `law` on the robot's forward
+    dynamics, built once per law structure (its parameters, state and inputs are inputs)."""
+    key = (law.structure, law.nw, law.nz)
+    memo = _LINEARISED.setdefault(robot, OrderedDict())
+    lin = memo.get(key)
+    if lin is not None:
+        memo.move_to_end(key)
+        return lin
+    n = robot.n
+    q, qd, u = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("u", n)
+    tk, z, w, p = ca.SX.sym("t"), ca.SX.sym("z", law.nz), ca.SX.sym("w", law.nw), ca.SX.sym("p", law.n_params)
+    x = ca.vertcat(q, qd)
+    tau = law.parametric(tk, q, qd, z, w, p)[0]
+    qdd = robot.functions["forward_dynamics"](q, qd, u)
+    lin = ca.Function("linearised_loop", [x, u, tk, z, w, p], [tau, ca.jacobian(tau, x), ca.jacobian(qdd, x),
+                                                                 ca.jacobian(qdd, u)])
+    memo[key] = lin
+    while len(memo) > MEMO_SIZE:
+        memo.popitem(last=False)
+    return lin
+
+
+def _stability(robot, law: control.Law, m: int, dt: float, method: str, q0, qd0, t0: float):
+    """step_stability for the core controller's `law` (built at t0 for the period dt m)."""
+    n = robot.n
+    try:
+        lin = _linearised(robot, law)
         z0 = np.asarray(law.z0(np.asarray(q0, float), np.asarray(qd0, float)), dtype=float).reshape(-1)
-        tau = law.function(float(t0), q, qd, z0, law.w[0])[0]
-        qdd = robot.functions["forward_dynamics"](q, qd, u)
-        lin = ca.Function("linearised_loop", [x, u], [tau, ca.jacobian(tau, x), ca.jacobian(qdd, x),
-                                                     ca.jacobian(qdd, u)])
+        inputs = (float(t0), z0, law.w[0], law.p)
         x0 = np.concatenate([q0, qd0])
-        tau0 = np.array(lin(x0, np.zeros(n))[0], dtype=float).reshape(-1)
-        _, K, Aq, B0 = (np.array(v, dtype=float) for v in lin(x0, tau0))
+        tau0 = np.array(lin(x0, np.zeros(n), *inputs)[0], dtype=float).reshape(-1)
+        _, K, Aq, B0 = (np.array(v, dtype=float) for v in lin(x0, tau0, *inputs))
     except (RuntimeError, NotImplementedError, TypeError, ValueError):
         return None
     A0 = np.vstack([np.hstack([np.zeros((n, n)), np.eye(n)]), Aq])
@@ -783,8 +903,8 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     second: names the sample and the joint) or the integrator fails.
     """
     n = robot.n
-    q0 = control._state_vector(q0, n, "q0", "simulate")
-    qd0 = control._state_vector(qd0, n, "qd0", "simulate")
+    q0 = control.state_vector(q0, n, "q0", "simulate")
+    qd0 = control.state_vector(qd0, n, "qd0", "simulate")
     t_final, dt = _positive(t_final, "t_final"), _positive(dt, "dt")
     if method not in METHODS:
         raise InputError(f"simulate: method must be one of {', '.join(METHODS)}, got {method!r}")
@@ -806,17 +926,28 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     t0 = time.perf_counter()
     ctrl = control.as_controller(controller)
     # the memory the run needs, before anything of its size is allocated (the controller's input
-    # rows included: a two-sample build tells their width)
-    if ctrl is not None:
-        probe = ctrl.build(control.LoopContext(robot, dt, np.array([0.0, dt])))
-        nw, nz = probe.nw, probe.nz
-    else:
-        nw = nz = 0
-    _check_memory(N, n, nw, nz, t_final, dt, max_memory)
+    # rows included: when the run is long enough for them to matter, a two-sample build tells their width)
+    budget = _memory_budget(max_memory)
+    if ctrl is None:
+        _check_memory(N, n, 0, 0, t_final, dt, budget)
     stability = None
     if ctrl is not None:
-        loop = closed_loop(robot, ctrl, dt, N, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-        stability = step_stability(robot, ctrl, dt, method, q0, qd0, float(loop.t[0]))
+        if memory_needed(N, n, PROBE_WIDTH, PROBE_WIDTH) > budget[0]:
+            probe = ctrl.build(control.LoopContext(robot, dt, np.array([0.0, dt])))
+            _check_memory(N, n, probe.nw, probe.nz, t_final, dt, budget)
+        t = np.arange(N + 1) * dt
+        law = ctrl.build(control.LoopContext(robot, dt, t))
+        if law.w.shape[0] != t.shape[0]:
+            raise InputError(f"simulate: {ctrl!r} produced {law.w.shape[0]} input rows for {t.shape[0]} samples")
+        _check_memory(N, n, law.nw, law.nz, t_final, dt, budget)
+        # the loop's Functions are memoised by structure: new gains, targets or initial states reuse them
+        fns = loop_functions(robot, law, dt, N, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
+        loop = ClosedLoop(robot, law, None, t, method, joint_limits, law.description or repr(ctrl), functions=fns)
+        if method in FIXED_STEP:
+            core, m = _core(ctrl, dt)
+            # the law itself is the core's at t0 = 0 when no wrapper changes its period or inputs
+            core_law = law if core is ctrl else _build_or_none(core, control.LoopContext(robot, dt * m, t[:1]))
+            stability = None if core_law is None else _stability(robot, core_law, m, dt, method, q0, qd0, 0.0)
         if stability is not None and not stability.stable:
             warnings.warn(f"simulate: {stability.describe()}", SimulationWarning, stacklevel=_caller_level())
         if compiled:
@@ -841,9 +972,11 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         raise InputError(f"simulate: controller must be a scara_sym.control controller, a casadi.Function, "
                          f"None or a callable (t, q, qd) -> tau; got {controller!r}")
 
-    finite = np.isfinite(X).all(axis=1) & np.isfinite(TAU).all(axis=1) & np.isfinite(QDD).all(axis=1)
-    k_nan = None if finite.all() else int(np.flatnonzero(~finite)[0])
-    del finite
+    k_nan = None
+    if not math.isfinite(float(X.sum() + TAU.sum() + QDD.sum())):  # one reduction: NaN or inf if any entry is
+        finite = np.isfinite(X).all(axis=1) & np.isfinite(TAU).all(axis=1) & np.isfinite(QDD).all(axis=1)
+        k_nan = None if finite.all() else int(np.flatnonzero(~finite)[0])  # (or the sum overflowed)
+        del finite
     blown = _blowup(robot, t, X, V, dt)
     if k_nan is not None or blown is not None:
         hint = (f"; {stability.describe()}" if stability is not None and not stability.stable else
