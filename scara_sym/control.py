@@ -73,14 +73,15 @@ class Law:
     (t, q, qd, z, w, p) -> (tau, z_next) with their values `p` (n_params,), so that one graph
     serves every gain set (simulate memoises its loops by that graph). Give either `function` (a
     law without parameters) or `parametric` and `p`; the other is derived on first use
-    (`function` = parametric with p substituted)."""
+    (`function` = parametric with p substituted). `structure`: the parametric graph's
+    serialisation when the caller has it already (a law shared by many builds)."""
 
     def __init__(self, function: ca.Function | None = None, w: np.ndarray | None = None,
                  z0: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None, description="", *,
-                 parametric: ca.Function | None = None, p=None):
+                 parametric: ca.Function | None = None, p=None, structure: str | None = None):
         if function is None and parametric is None:
             raise InputError("Law: give its function (t, q, qd, z, w) or its parametric (t, q, qd, z, w, p)")
-        self._function, self._parametric, self._structure = function, parametric, None
+        self._function, self._parametric, self._structure = function, parametric, structure
         self.p = np.zeros(0) if p is None else np.asarray(p, dtype=float).reshape(-1)
         if parametric is not None and parametric.size1_in(5) != self.p.shape[0]:
             raise InputError(f"Law: {parametric.name()} takes {parametric.size1_in(5)} parameters, "
@@ -149,6 +150,22 @@ def _law_function(name: str, t, q, qd, z, w, tau, z_next, p=None) -> ca.Function
     if p is not None:
         ins, names = ins + [p], names + ["p"]
     return ca.Function(name, ins, [ca.densify(tau), ca.densify(z_next)], names, ["tau", "z_next"])
+
+
+# the parametric laws that depend on the joint count (and a PID's period) alone: (class, n, ...) ->
+# (Function, its serialisation), built once
+_SHARED_LAWS: dict = {}
+
+
+def _shared_law(key, make):
+    """The parametric law Function of `key` and its structure string, built by make() on first use."""
+    hit = _SHARED_LAWS.get(key)
+    if hit is None:
+        f = make()
+        hit = _SHARED_LAWS[key] = (f, f.serialize())
+        if len(_SHARED_LAWS) > 64:
+            _SHARED_LAWS.pop(next(iter(_SHARED_LAWS)))
+    return hit
 
 
 def _matrices(p, n: int, count: int):
@@ -446,13 +463,13 @@ class _Tracking(Controller):
     def _reference(self, n: int) -> Reference:
         return Reference.make(self.reference_given, n, f"{self.name}: q_des")
 
-    def _pd_parts(self, ctx: LoopContext):
-        """The shared pieces: the gains' values (Kp, Kd), the reference samples w, the symbols, the
-        gains as parameter symbols (Kp_s, Kd_s from p, 2 n^2 entries), e = q_d - q, ed = qd_d - qd."""
+    def _pd_parts(self, ctx: LoopContext, numbers: bool = True):
+        """The shared pieces: the gains' values (Kp, Kd), the reference samples w (None when not
+        numbers), the symbols, the gains as parameter symbols (Kp_s, Kd_s from p, 2 n^2 entries),
+        e = q_d - q, ed = qd_d - qd."""
         n = ctx.n
-        Kp, Kd = self._gains(n)
-        ref = self._reference(n)
-        w = ref.sample(ctx.t, n)
+        Kp, Kd = self._gains(n) if numbers else (None, None)
+        w = self._reference(n).sample(ctx.t, n) if numbers else None
         t, q, qd, z, wv = _symbols(n, 0, 3 * n)
         p = ca.SX.sym("p", 2 * n * n)
         Kp_s, Kd_s = _matrices(p, n, 2)
@@ -480,10 +497,15 @@ class PD(_Tracking):
     name = "PD"
 
     def build(self, ctx: LoopContext) -> Law:
-        Kp, Kd, w, t, q, qd, z, wv, p, Kp_s, Kd_s, qdd_d, e, ed = self._pd_parts(ctx)
-        tau = ca.mtimes(Kp_s, e) + ca.mtimes(Kd_s, ed)
-        return Law(None, w, _no_state, self.__repr__, parametric=_law_function("pd", t, q, qd, z, wv, tau, z, p),
-                   p=_stack(Kp, Kd))
+        n = ctx.n
+        Kp, Kd = self._gains(n)
+        w = self._reference(n).sample(ctx.t, n)
+
+        def law():
+            _, _, _, t, q, qd, z, wv, p, Kp_s, Kd_s, _, e, ed = self._pd_parts(ctx, numbers=False)
+            return _law_function("pd", t, q, qd, z, wv, ca.mtimes(Kp_s, e) + ca.mtimes(Kd_s, ed), z, p)
+        f, structure = _shared_law((type(self), n), law)
+        return Law(None, w, _no_state, self.__repr__, parametric=f, p=_stack(Kp, Kd), structure=structure)
 
 
 class PDGravity(_Tracking):
@@ -558,15 +580,19 @@ class PID(_Tracking):
         Ki = _gain(self.Ki_given, n, "Ki", self.name)
         lim = _per_joint(self.integral_limit, n, "integral_limit", self.name, default=math.inf)
         w = self._reference(n).sample(ctx.t, n)
-        t, q, qd, z, wv = _symbols(n, n, 3 * n)
-        p = ca.SX.sym("p", 3 * n * n + n)
-        Kp_s, Ki_s, Kd_s = _matrices(p, n, 3)
-        lim_s = p[3 * n * n:]
-        e, ed = wv[:n] - q, wv[n:2 * n] - qd
-        tau = ca.mtimes(Kp_s, e) + ca.mtimes(Ki_s, z) + ca.mtimes(Kd_s, ed)
-        z_next = ca.fmin(ca.fmax(z + e * ctx.dt, -lim_s), lim_s)
-        return Law(None, w, lambda q0, qd0: np.zeros(n), self.__repr__,
-                   parametric=_law_function("pid", t, q, qd, z, wv, tau, z_next, p), p=_stack(Kp, Ki, Kd, lim))
+
+        def law():
+            t, q, qd, z, wv = _symbols(n, n, 3 * n)
+            p = ca.SX.sym("p", 3 * n * n + n)
+            Kp_s, Ki_s, Kd_s = _matrices(p, n, 3)
+            lim_s = p[3 * n * n:]
+            e, ed = wv[:n] - q, wv[n:2 * n] - qd
+            tau = ca.mtimes(Kp_s, e) + ca.mtimes(Ki_s, z) + ca.mtimes(Kd_s, ed)
+            z_next = ca.fmin(ca.fmax(z + e * ctx.dt, -lim_s), lim_s)
+            return _law_function("pid", t, q, qd, z, wv, tau, z_next, p)
+        f, structure = _shared_law((type(self), n, float(ctx.dt)), law)
+        return Law(None, w, lambda q0, qd0: np.zeros(n), self.__repr__, parametric=f, p=_stack(Kp, Ki, Kd, lim),
+                   structure=structure)
 
     def __repr__(self):
         extra = f", Ki={_gain_text(self.Ki_given)}"

@@ -64,6 +64,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+import threading
 import time
 import warnings
 import weakref
@@ -166,12 +167,20 @@ class SimResult:
     method: str
     dt: float
     joint_limits: str
-    controller: str
     controller_state: np.ndarray
     path: str
     wall_time: float
     build_time: float
     robot: object = field(default=None, repr=False)
+    #: the controller's description, or a callable that gives it (read through `controller`)
+    describe: object = field(default="", repr=False)
+
+    @property
+    def controller(self) -> str:
+        """The controller's description."""
+        if callable(self.describe):
+            self.describe = self.describe()
+        return self.describe
 
     @property
     def final_state(self) -> tuple[np.ndarray, np.ndarray]:
@@ -282,6 +291,15 @@ class LoopFunctions:
         tail = N % self.L
         self.tail_function = self._build(law, plant, dynamics, tail) if tail else None
         self.compiled = None
+        self._buffers = {}
+
+    def buffer(self, f: ca.Function):
+        """f.buffer() (numpy in and out, no copies), one per evaluator and thread, reused across runs."""
+        key = (id(f), threading.get_ident())
+        hit = self._buffers.get(key)
+        if hit is None or hit[0] is not f:
+            hit = self._buffers[key] = (f, *f.buffer())
+        return hit[1], hit[2]
 
     def _build(self, law, plant, dynamics, N: int) -> ca.Function:
         n, nz, nw, npar = self.n, self.nz, self.nw, self.np
@@ -372,7 +390,7 @@ class ClosedLoop:
                  joint_limits: str, description: str, dynamics: ca.Function | None = None,
                  functions: LoopFunctions | None = None):
         self.robot, self.law, self.plant, self.t = robot, law, plant, t
-        self.method, self.joint_limits, self.description = method, joint_limits, description
+        self.method, self.joint_limits, self._description = method, joint_limits, description
         self.n, self.N = robot.n, t.shape[0] - 1
         self.nz = law.nz
         if functions is None:
@@ -403,6 +421,14 @@ class ClosedLoop:
     @property
     def tail_function(self) -> ca.Function | None:
         return self._with_p(self.functions.tail_function)
+
+    @property
+    def description(self) -> str:
+        """The controller, for people (given as a string, or a callable that gives it on first use)."""
+        d = self._description
+        if callable(d):
+            self._description = d = d()
+        return d
 
     @property
     def chunks(self) -> int:
@@ -443,13 +469,10 @@ class ClosedLoop:
         outs = [np.empty((N + 1, r)) for r in (2 * n, n, n, n, self.nz)]
         X, V, Z = outs[0], outs[3], outs[4]
         x_in, z_in = x0.copy(), z0.copy()
-        buffers = {}
         for s in range(0, N, L):
             steps = min(L, N - s)
             f = self._evaluate if steps == L else self._evaluate_tail
-            if steps not in buffers:
-                buffers[steps] = f.buffer()
-            buf, trig = buffers[steps]
+            buf, trig = self.functions.buffer(f)
             ins = [x_in, z_in, t_all[s:s + steps + 1], w_all[s:s + steps + 1], p]
             for i, a in enumerate(ins):
                 buf.set_arg(i, memoryview(a.reshape(-1)))
@@ -679,8 +702,8 @@ _LINEARISED: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 def _linearised(robot, law: control.Law) -> ca.Function:
-    """(x, u, t, z, w, p) -> (tau, d tau/dx, d qdd/dx, d qdd/du) of `law` on the robot's forward
-    dynamics, built once per law structure (its parameters, state and inputs are inputs)."""
+    """(x, t, z, w, p) -> (tau, d tau/dx, d qdd/dx, d qdd/du) of `law` on the robot's forward
+    dynamics at u = tau, built once per law structure (its parameters, state and inputs are inputs)."""
     key = (law.structure, law.nw, law.nz)
     memo = _LINEARISED.setdefault(robot, OrderedDict())
     lin = memo.get(key)
@@ -693,8 +716,9 @@ def _linearised(robot, law: control.Law) -> ca.Function:
     x = ca.vertcat(q, qd)
     tau = law.parametric(tk, q, qd, z, w, p)[0]
     qdd = robot.functions["forward_dynamics"](q, qd, u)
-    lin = ca.Function("linearised_loop", [x, u, tk, z, w, p], [tau, ca.jacobian(tau, x), ca.jacobian(qdd, x),
-                                                                 ca.jacobian(qdd, u)])
+    # the plant's derivatives at the torque the law commands at x (u = tau(x) after differentiating)
+    A, B = ca.substitute([ca.jacobian(qdd, x), ca.jacobian(qdd, u)], [u], [tau])
+    lin = ca.Function("linearised_loop", [x, tk, z, w, p], [tau, ca.jacobian(tau, x), A, B])
     memo[key] = lin
     while len(memo) > MEMO_SIZE:
         memo.popitem(last=False)
@@ -709,8 +733,7 @@ def _stability(robot, law: control.Law, m: int, dt: float, method: str, q0, qd0,
         z0 = np.asarray(law.z0(np.asarray(q0, float), np.asarray(qd0, float)), dtype=float).reshape(-1)
         inputs = (float(t0), z0, law.w[0], law.p)
         x0 = np.concatenate([q0, qd0])
-        tau0 = np.array(lin(x0, np.zeros(n), *inputs)[0], dtype=float).reshape(-1)
-        _, K, Aq, B0 = (np.array(v, dtype=float) for v in lin(x0, tau0, *inputs))
+        _, K, Aq, B0 = (np.array(v, dtype=float) for v in lin(x0, *inputs))
     except (RuntimeError, NotImplementedError, TypeError, ValueError):
         return None
     A0 = np.vstack([np.hstack([np.zeros((n, n)), np.eye(n)]), Aq])
@@ -754,10 +777,17 @@ def _blowup(robot, t, X, V, dt: float):
     n = robot.n
     span = robot.qlim[:, 1] - robot.qlim[:, 0]
     first = None
+    # one row per joint (numpy reduces contiguous rows fast), the peaks first, then only the joints
+    # over; fmax / fmin pass over NaN, so a joint blown up before a NaN is still found
+    Vt, QDt = np.ascontiguousarray(V.T), np.ascontiguousarray(X[:, n:].T)
+    v_peak = np.maximum(np.fmax.reduce(Vt, axis=1), -np.fmin.reduce(Vt, axis=1))
+    qd_peak = np.maximum(np.fmax.reduce(QDt, axis=1), -np.fmin.reduce(QDt, axis=1))
     for j, jt in enumerate(robot.spec.joints):
-        unit = "m" if jt.type == "prismatic" else "rad"
+        unit = jt.unit("position")
         scale = BLOWUP_FACTOR * (max(float(span[j]), 1.0) if math.isfinite(span[j]) else 1.0)
-        for col, what in ((V[:, j], "position"), (X[:, n + j], "velocity")):
+        if not (v_peak[j] > scale or qd_peak[j] > scale):
+            continue
+        for col, what in ((Vt[j], "position"), (QDt[j], "velocity")):
             over = np.flatnonzero(np.abs(col) > scale)
             if over.size and (first is None or over[0] < first[0]):
                 k = int(over[0])
@@ -852,21 +882,24 @@ def _caller_level() -> int:
 def _events(robot, t, q, v, stopped: bool) -> list[LimitEvent]:
     """The excursions beyond the limits in v (N+1, n), per joint and side, in time order."""
     events = []
+    vt = np.ascontiguousarray(v.T)  # one row per joint; the joints and sides that went outside only
+    lowest, highest = np.fmin.reduce(vt, axis=1), np.fmax.reduce(vt, axis=1)
     for j, jt in enumerate(robot.spec.joints):
-        unit = "m" if jt.type == "prismatic" else "rad"
+        unit = jt.unit("position")
         for side, sign, limit in (("lower", -1.0, robot.qlim[j, 0]), ("upper", 1.0, robot.qlim[j, 1])):
-            outside = sign * v[:, j] > 0
-            if not outside.any():
+            if not (-lowest[j] if sign < 0 else highest[j]) > 0:
                 continue
+            vj = vt[j]
+            outside = sign * vj > 0
             edges = np.diff(outside.astype(np.int8), prepend=0, append=0)
             starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
             for s, e in zip(starts, ends):
-                depth = sign * v[s:e, j]
+                depth = sign * vj[s:e]
                 p = s + int(np.argmax(depth))
                 events.append(LimitEvent(
                     joint=j, name=jt.name, side=side, limit=float(limit), sample=int(s), time=float(t[s]),
-                    value=float(limit + v[s, j]), excess=float(depth.max()), peak_sample=int(p),
-                    peak_time=float(t[p]), peak_value=float(limit + v[p, j]),
+                    value=float(limit + vj[s]), excess=float(depth.max()), peak_sample=int(p),
+                    peak_time=float(t[p]), peak_value=float(limit + vj[p]),
                     end_sample=None if e >= len(t) else int(e), end_time=None if e >= len(t) else float(t[e]),
                     unit=unit, stopped=stopped))
     events.sort(key=lambda ev: (ev.sample, ev.joint))
@@ -942,7 +975,8 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         _check_memory(N, n, law.nw, law.nz, t_final, dt, budget)
         # the loop's Functions are memoised by structure: new gains, targets or initial states reuse them
         fns = loop_functions(robot, law, dt, N, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-        loop = ClosedLoop(robot, law, None, t, method, joint_limits, law.description or repr(ctrl), functions=fns)
+        loop = ClosedLoop(robot, law, None, t, method, joint_limits, lambda: law.description or repr(ctrl),
+                          functions=fns)
         if method in FIXED_STEP:
             core, m = _core(ctrl, dt)
             # the law itself is the core's at t0 = 0 when no wrapper changes its period or inputs
@@ -956,7 +990,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         t1 = time.perf_counter()
         X, TAU, QDD, V, Z = loop.run(q0, qd0)
         wall = time.perf_counter() - t1
-        t, path, description = loop.t, loop.engine, loop.description
+        t, path, description = loop.t, loop.engine, lambda: loop.description
     elif callable(controller):
         if compiled is True:
             raise InputError("simulate: compiled=True needs a CasADi-expressible controller, not a Python callable")
@@ -994,5 +1028,5 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         what = "hit the hard stops" if joint_limits == "stop" else "left the joint limits"
         warnings.warn(f"simulate: the motion {what}: {shown}", JointLimitWarning, stacklevel=_caller_level())
     return SimResult(t=t, q=q, qd=qd, qdd=QDD, tau=TAU, events=events, method=method, dt=dt,
-                     joint_limits=joint_limits, controller=description, controller_state=Z, path=path,
-                     wall_time=wall, build_time=build_time, robot=robot)
+                     joint_limits=joint_limits, controller_state=Z, path=path, wall_time=wall,
+                     build_time=build_time, robot=robot, describe=description)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import warnings
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -294,3 +295,27 @@ def test_controllers_describe_themselves():
     text = repr(c)
     for word in ("Saturated", "Discrete", "500 Hz", "Sensor", "counts=4096", "seed=3", "PID", "motor limits"):
         assert word in text
+
+
+def test_a_law_s_parameters_are_an_input(robot):
+    """Built-in laws carry their gains and limits as the input p of `parametric`; `function` is the
+    same law with p substituted; a user's Law of a plain function has no parameters."""
+    ctx = control.LoopContext(robot, 0.01, np.array([0.0]))
+    sat = control.Saturated(control.PID([80, 60, 50, 10], 5.0, [15, 10, 8, 2], Q_MID, integral_limit=0.2), limits=7.0)
+    law = sat.build(ctx)
+    assert law.n_params == 3 * 16 + 4 + 4 and law.parametric.name_in(5) == "p"
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        q, qd, z = rng.uniform(-1, 1, 4), rng.uniform(-1, 1, 4), rng.uniform(-0.3, 0.3, 4)
+        a = law.function(0.0, q, qd, z, law.w[0])
+        b = law.parametric(0.0, q, qd, z, law.w[0], law.p)
+        for u, v in zip(a, b):
+            np.testing.assert_array_equal(np.array(u), np.array(v))
+    # one graph for every gain set: the structure does not see the numbers
+    other = control.Saturated(control.PID(3.0, 1.0, 2.0, Q_MID * 0, integral_limit=9.0), limits=1.0).build(ctx)
+    assert other.structure == law.structure and not np.array_equal(other.p, law.p)
+    # a user's law of a plain (t, q, qd, z, w) Function
+    t, q, qd, zs, w = (ca.SX.sym(nm, k) for nm, k in (("t", 1), ("q", 4), ("qd", 4), ("z", 0), ("w", 0)))
+    user = control.Law(ca.Function("mine", [t, q, qd, zs, w], [-2 * q, zs]), np.zeros((1, 0)), lambda a, b: np.zeros(0))
+    assert user.n_params == 0 and user.parametric.n_in() == 6
+    np.testing.assert_array_equal(np.array(user.parametric(0.0, Q_MID, Q_MID, [], [], [])[0]).ravel(), -2 * Q_MID)

@@ -352,3 +352,84 @@ def test_every_sample_qdd_is_the_smooth_plant_s_own_with_coulomb_eps(robots):
         np.testing.assert_allclose(res.qdd, want, rtol=1e-12, atol=1e-12)
         exact_last = np.array(robot.functions["forward_dynamics"](res.q[-1], res.qd[-1], res.tau[-1])).ravel()
         assert np.abs(exact_last - res.qdd[-1]).max() > 1e-6  # the check can tell the two apart
+
+
+def test_loops_are_memoised_by_structure_and_give_a_fresh_build_s_samples(robot, monkeypatch):
+    """New gains, targets and initial states reuse the loop built for the first call (its parameters
+    are inputs of the graph); the samples are those of a loop built afresh for the new gains."""
+    from scara_sym import simulate as sim
+
+    dt, N = 0.01, 120
+    t = np.arange(N + 1) * dt
+    ctx = control.LoopContext(robot, dt, t)
+    laws = [control.PD(KP * s, KD * s, Q_DES * s).build(ctx) for s in (1.0, 1.3)]
+    laws += [control.Saturated(control.PD(KP, KD, Q_DES), limits=L).build(ctx) for L in (5.0, 9.0)]
+    fns = [sim.loop_functions(robot, law, dt, N, "rk4", "report") for law in laws]
+    assert fns[0] is fns[1] and fns[2] is fns[3] and fns[0] is not fns[2]
+    # another structure, step or length: another loop
+    other = control.PDGravity(KP, KD, Q_DES).build(ctx)
+    assert sim.loop_functions(robot, other, dt, N) is not sim.loop_functions(robot, laws[0], dt, N)
+    assert sim.loop_functions(robot, laws[0], dt, N, "euler") is not fns[0]
+    for law, f in zip(laws, fns):
+        memo = sim.ClosedLoop(robot, law, None, t, "rk4", "report", "", functions=f).run(Q_DES * 0, Q_DES * 0)
+        plant = sim.plant_step(robot, dt, "rk4", "report")
+        fresh = sim.ClosedLoop(robot, law, plant, t, "rk4", "report", "").run(Q_DES * 0, Q_DES * 0)
+        for a, b in zip(memo, fresh):
+            np.testing.assert_array_equal(a, b)
+    # and through simulate: a gain sweep builds one loop
+    built = []
+
+    class Counted(sim.LoopFunctions):
+        def __init__(self, *args, **kwargs):
+            built.append(args)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(sim, "LoopFunctions", Counted)
+    for s in (0.5, 0.8, 1.7):
+        res = _quiet(simulate, robot, control.PD(KP * s, KD, Q_DES), np.zeros(4), np.zeros(4), 0.37, dt)
+        assert res.controller.startswith("PD(Kp=diag(")
+    assert len(built) == 1
+
+
+def test_the_loop_s_function_has_the_parameters_fixed(robot):
+    from scara_sym import simulate as sim
+
+    loop = sim.closed_loop(robot, control.PD(KP, KD, Q_DES), 0.01, 30)
+    full = loop.functions.function
+    assert full.n_in() == 5 and full.name_in(4) == "p" and loop.function.n_in() == 4
+    x0, z0 = np.zeros(8), np.zeros(0)
+    a = loop.function(x0, z0, loop.t[None, :], loop.w.T)
+    b = full(x0, z0, loop.t[None, :], loop.w.T, loop.p)
+    for u, v in zip(a, b):
+        np.testing.assert_array_equal(np.array(u), np.array(v))
+
+
+def test_compile_goes_through_the_backend_s_policy_and_is_built_once_per_structure(robot, monkeypatch):
+    """Without a compiler: compile(strict=True) raises CompileError, strict=False (compiled="auto")
+    warns as the backend does and interprets. With one, a second loop of the same structure (other
+    gains) reuses the compiled library."""
+    from scara_sym import compiled as cmod
+    from scara_sym import simulate as sim
+
+    from conftest import have_compiler
+
+    loop = sim.closed_loop(robot, control.PD(KP, KD, Q_DES), 0.01, 40)
+    with monkeypatch.context() as m:
+        m.setenv("CC", "/nonexistent/cc")
+        m.setenv("PATH", "/nonexistent")
+        with pytest.raises(cmod.CompileError):
+            loop.compile(strict=True)
+        with pytest.warns(cmod.CompilerWarning):
+            assert loop.compile(strict=False) is False
+        assert "interpreted" in loop.engine
+    if not have_compiler():
+        return
+    a = sim.closed_loop(robot, control.PD(KP, KD, Q_DES), 0.01, 40)
+    b = sim.closed_loop(robot, control.PD(2 * KP, KD, Q_DES), 0.01, 40)
+    assert a.compile() and a.functions is b.functions
+    done = a.functions.compiled
+    assert b.compile() and b.functions.compiled is done and "compiled" in b.engine
+    xa, xb = a.run(np.zeros(4), np.zeros(4))[0], b.run(np.zeros(4), np.zeros(4))[0]
+    xi = sim.closed_loop(robot, control.PD(2 * KP, KD, Q_DES), 0.01, 40).run(np.zeros(4), np.zeros(4))[0]
+    np.testing.assert_allclose(xb, xi, rtol=1e-12, atol=1e-12)
+    assert np.abs(xa - xb).max() > 1e-3
