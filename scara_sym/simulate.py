@@ -30,7 +30,12 @@ the stop then cancels).
 Speed: for a controller of scara_sym.control (or a casadi.Function law) the step (controller +
 plant) is one SX Function, repeated N times by `Function.mapaccum` and evaluated in ONE call
 with numpy buffers: no Python per step (5,000 RK4 steps of the SCARA: a few ms in CasADi's
-virtual machine, under 1 ms compiled with compiled=True; see scara_sym.bench_sim). A plain
+virtual machine, about 1 ms compiled with compiled=True; see scara_sym.bench_sim). The loop is
+built once per structure and memoised (loop_functions): the controller's numeric parameters
+(gains, limits: control.Law.parametric), its input rows (targets, noise) and the initial state
+are inputs of the graph, so a repeated call with new gains reuses the graph (and its compiled
+library) and costs about 1.2x the interpreted loop, 1.7-1.8x the compiled one (a shared
+2-core machine, the tutorial's PD over 5 s at 1 ms). A plain
 Python callable controller(t, q, qd) -> tau is accepted too, through a slower path: a Python
 loop that calls it and one plant step (the same CasADi plant Function) per sample, about 10-30 us
 a step.

@@ -7,7 +7,7 @@
     report.raise_if_failed()                                    # LimitError naming the joint and the margin
     plot_sizing(report, "sizing.png")
 
-    F = smooth_friction_function(robot, eps=1e-3)               # scara_sym.plant's: casadi.Function("friction_smooth", [qd], [F])
+    F = smooth_friction_function(robot, eps=1e-3)               # casadi.Function("friction_smooth", [qd], [F])
 
 Sizing, per joint j, with the link-side torque (or force) tau_j(t) of inverse dynamics
 (M qdd + C qd + G + F: rotor inertia G^2 Jm qdd and motor friction already included):

@@ -19,7 +19,7 @@ from .transcription import solve
 __all__ = ["RESIM_TOLERANCES", "knot_times", "violations_at", "worst_violation", "resimulate", "check_rest",
            "within", "check_position", "check_keep_out", "via_points", "diagnose", "failure"]
 
-RESIM_TOLERANCES = {"rtol": 1e-10, "atol": 1e-12}
+RESIM_TOLERANCES = {"rtol": 1e-10, "atol": 1e-12}  # CVODES's, for the re-simulation
 
 
 def knot_times(phases, Ts) -> tuple[np.ndarray, list]:
@@ -77,7 +77,8 @@ def resimulate(robot, fd, lim, t, q, qd, tau, hold: str, keep_out, tolerance: fl
     ode = ps[2 * n] * ca.vertcat(xs[n:], fd(xs[:n], xs[n:], tau_s))
     grid = list(np.linspace(0.0, 1.0, per_interval + 1)[1:])
     integ = ca.integrator("resim", "cvodes", {"x": xs, "p": ps, "t": s, "ode": ode}, 0.0, grid,
-                          {"reltol": RESIM_TOLERANCES["rtol"], "abstol": RESIM_TOLERANCES["atol"], "max_num_steps": 100000})
+                          {"reltol": RESIM_TOLERANCES["rtol"], "abstol": RESIM_TOLERANCES["atol"],
+                           "max_num_steps": 100000})
     x0, p = ca.MX.sym("x0", 2 * n), ca.MX.sym("p", 2 * n + 1)
     X = integ(x0=x0, p=p)["xf"]
     step = ca.Function("resim_step", [x0, p], [X[:, -1], X])
@@ -94,7 +95,8 @@ def resimulate(robot, fd, lim, t, q, qd, tau, hold: str, keep_out, tolerance: fl
     dev = np.abs(qs[knots] - q).max(axis=0)
     vdev = float(np.abs(qds[knots] - qd).max())
     viol = violations_at(robot, lim, td, qs, qds, None, keep_out, "re-simulation, between the knots too")
-    return Resimulation(f"cvodes (BDF, rtol {RESIM_TOLERANCES['rtol']:g}, atol {RESIM_TOLERANCES['atol']:g})", hold, td, qs, qds,
+    tol = RESIM_TOLERANCES
+    return Resimulation(f"cvodes (BDF, rtol {tol['rtol']:g}, atol {tol['atol']:g})", hold, td, qs, qds,
                         per_interval, dev, float(dev.max()), vdev, float(tolerance), bool(dev.max() <= tolerance),
                         viol)
 

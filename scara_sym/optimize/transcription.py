@@ -104,7 +104,8 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
     q_scale = np.maximum(np.where(np.isfinite(Lp).all(axis=1), (Lp[:, 1] - Lp[:, 0]) / 2, 1.0), 1e-3)
     qd_scale = np.where(np.isfinite(Lv), Lv, np.maximum(np.abs(Qdw).max(axis=0), 1e-3))
     qdd_scale = np.maximum(np.abs(Qddw).max(axis=0), 1e-2)
-    w = np.ones(n) / tau_scale ** 2 if weights is None else positive_per_joint("weights", weights, n, "optimal_trajectory")
+    w = (np.ones(n) / tau_scale ** 2 if weights is None
+         else positive_per_joint("weights", weights, n, "optimal_trajectory"))
     # durations
     Tsym, Tguess = [], []
     for p in phases:
