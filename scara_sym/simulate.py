@@ -429,11 +429,8 @@ class ClosedLoop:
 
     @property
     def description(self) -> str:
-        """The controller, for people (given as a string, or a callable that gives it on first use)."""
-        d = self._description
-        if callable(d):
-            self._description = d = d()
-        return d
+        """The controller, for people: as given, else the law's own description."""
+        return self._description or self.law.description
 
     @property
     def chunks(self) -> int:
@@ -514,7 +511,7 @@ def closed_loop(robot, controller, dt: float, steps: int, method: str = "rk4", j
     if law.w.shape[0] != t.shape[0]:
         raise InputError(f"closed_loop: {ctrl!r} produced {law.w.shape[0]} input rows for {t.shape[0]} samples")
     fns = loop_functions(robot, law, dt, steps, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-    return ClosedLoop(robot, law, None, t, method, joint_limits, law.description, functions=fns)
+    return ClosedLoop(robot, law, None, t, method, joint_limits, "" if law.description else repr(ctrl), functions=fns)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -980,8 +977,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         _check_memory(N, n, law.nw, law.nz, t_final, dt, budget)
         # the loop's Functions are memoised by structure: new gains, targets or initial states reuse them
         fns = loop_functions(robot, law, dt, N, method, joint_limits, rtol, atol, integrator_options, coulomb_eps)
-        loop = ClosedLoop(robot, law, None, t, method, joint_limits, lambda: law.description or repr(ctrl),
-                          functions=fns)
+        loop = ClosedLoop(robot, law, None, t, method, joint_limits, "", functions=fns)
         if method in FIXED_STEP:
             core, m = _core(ctrl, dt)
             # the law itself is the core's at t0 = 0 when no wrapper changes its period or inputs
@@ -995,7 +991,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
         t1 = time.perf_counter()
         X, TAU, QDD, V, Z = loop.run(q0, qd0)
         wall = time.perf_counter() - t1
-        t, path, description = loop.t, loop.engine, lambda: loop.description
+        t, path, description = loop.t, loop.engine, lambda: loop.description or repr(ctrl)
     elif callable(controller):
         if compiled is True:
             raise InputError("simulate: compiled=True needs a CasADi-expressible controller, not a Python callable")
