@@ -33,11 +33,6 @@ BOTTOM = {"scara_sym.errors": set(), "scara_sym.version": set(), "scara_sym.spec
 DERIVE_USERS = {"scara_sym.robot", "scara_sym.cli"}
 
 #: what is still to fix in files other engineers change during issue 11's restructuring. The lead
-#: empties this set at the merge; an entry that no longer occurs fails the test, so it cannot go stale.
-KNOWN_TO_FIX = {
-    # robot's methods call simulate/optimize (the facade calling down: fine); sizing imports robot
-    "cycle: optimize robot simulate sizing",
-}
 
 
 def _module_name(folder: str, path: Path) -> str:
@@ -157,7 +152,7 @@ def short(mod: str) -> str:
 
 
 def violations() -> dict[str, str]:
-    """Every cycle and private import, as KNOWN_TO_FIX spells it -> what to print."""
+    """Every cycle and private import: a short key -> what to print."""
     edges, private = import_graph()
     found = {}
     for comp in strongly_connected(edges):
@@ -196,11 +191,7 @@ def test_the_graph_reads_every_module_and_sees_imports_inside_functions():
 
 def test_no_import_cycle_and_no_private_import():
     found = violations()
-    new = {k: v for k, v in found.items() if k not in KNOWN_TO_FIX}
-    assert not new, "arrows must go one way and private names stay home:\n  " + "\n  ".join(new.values())
-    stale = sorted(KNOWN_TO_FIX - set(found))
-    assert not stale, ("fixed, so remove from KNOWN_TO_FIX in tests/test_architecture.py:\n  "
-                       + "\n  ".join(stale))
+    assert not found, "arrows must go one way and private names stay home:\n  " + "\n  ".join(found.values())
 
 
 def test_the_bottom_layer_imports_only_what_it_may():

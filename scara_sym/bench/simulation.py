@@ -113,10 +113,10 @@ def measure(t_final: float = 5.0, dt: float = 1e-3, repeat: int = 20, pin_repeat
     simulate() calls with new gains to time (default `repeat`; 0 leaves them out)."""
     import scara_sym
     from .. import control
-    from ..simulate import closed_loop, simulate
+    from ..simulate import closed_loop, simulate, steps_of
 
     robot = scara_sym.load()
-    steps = round(t_final / dt)
+    steps = steps_of(t_final, dt)
     pd = control.PD(KP, KD, Q_DES)
     q0 = qd0 = np.zeros(robot.n)
     res = {"t_final": t_final, "dt": dt, "steps": steps, "method": "rk4", "robot": robot.name,
