@@ -32,8 +32,6 @@ BOTTOM = {"scara_sym.errors": set(), "scara_sym.version": set(), "scara_sym.spec
 #: `_derive_cached`, the toolkit fingerprint over derive's sources); cli runs `scara-sym derive`
 DERIVE_USERS = {"scara_sym.robot", "scara_sym.cli"}
 
-#: what is still to fix in files other engineers change during issue 11's restructuring. The lead
-
 
 def _module_name(folder: str, path: Path) -> str:
     parts = [PACKAGES[folder], *path.relative_to(ROOT / folder).with_suffix("").parts]
