@@ -364,7 +364,7 @@ extern const {real} {name}_qlim[{spec.n}][2];
 
 
 def _source(entries, name, spec, banner, code) -> str:
-    N, real, int_ = name.upper(), f"{name.upper()}_REAL", f"{name.upper()}_INT"
+    real, int_ = f"{name.upper()}_REAL", f"{name.upper()}_INT"
     limits = []
     for j in spec.joints:
         limits.append("{" + ", ".join(_c_float(v) if math.isfinite(v) else ("-INFINITY" if v < 0 else "INFINITY")

@@ -59,7 +59,7 @@ def derive_dynamics(kin: Kinematics, progress=lambda msg: None) -> Dynamics:
     kinetic qd^T M qd / 2, potential V. Every entry is in TrigRing's canonical form with its
     compound parameter coefficients named once (`groups`: k0, k1, ...). `progress(msg)` is told
     each step."""
-    sym, spec, n = kin.sym, kin.spec, kin.sym.n
+    sym, n = kin.sym, kin.sym.n
     variables = [*sym.q, *sym.qd, *sym.qdd]
     jac = [link_jacobians(kin, i) for i in range(n)]
 

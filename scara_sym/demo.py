@@ -271,7 +271,7 @@ def example4_optimal(robot, out_dir: Path, out=sys.stdout) -> dict:
 
 def example6(robot, out_dir: Path, out=sys.stdout) -> dict:
     """Example 6: inverse dynamics along the quintic trajectory, with and without motor terms."""
-    from .plots import plot_joint_torques, plot_joint_trajectory
+    from .plots import plot_joint_torques
 
     t = EXAMPLE6_T
     _heading("Example 6 (tutorial 3.3, 4.3): inverse dynamics along the quintic trajectory", out)

@@ -62,7 +62,6 @@ def feasible_duration(robot, waypoints, fractions=None, limits=None, idf=None, m
     fr = np.linspace(0.0, 1.0, len(W)) if fractions is None else np.asarray(fractions, dtype=float)
     idf = robot.functions["inverse_dynamics"] if idf is None else idf
     n = robot.n
-    zero = np.zeros(n)
     T = 0.0
     for i in range(len(W) - 1):
         seg = np.linspace(0, 1, 11)[:, None] * (W[i + 1] - W[i]) + W[i]

@@ -168,7 +168,7 @@ def plot_workspace(points, path=None, bounds=None, title: str | None = None, max
         a.grid(True, alpha=0.4)
         a.legend(fontsize=7, loc="upper right", markerscale=3)
     shown_txt = f"{len(S)} of {len(P)} points shown" if len(S) < len(P) else f"{len(P)} points"
-    out_txt = "" if b is None else (f"; all inside the bounds" if n_out == 0 else f"; {n_out} OUTSIDE the bounds")
+    out_txt = "" if b is None else ("; all inside the bounds" if n_out == 0 else f"; {n_out} OUTSIDE the bounds")
     head = title if title is not None else "Workspace: tool positions"
     fig.suptitle(f"{head} ({shown_txt}{out_txt})", fontsize=11, color="#b00000" if n_out else "black")
     if path is not None:
