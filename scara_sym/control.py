@@ -39,6 +39,7 @@ from typing import Callable
 import casadi as ca
 import numpy as np
 
+from . import checks
 from .errors import InputError
 
 __all__ = ["Controller", "Law", "LoopContext", "Reference", "PD", "PDGravity", "ComputedTorque", "PID",
@@ -251,21 +252,11 @@ def _gain(K, n: int, name: str, who: str) -> np.ndarray:
 
 
 def _per_joint(x, n: int, name: str, who: str, default: float | None = None) -> np.ndarray:
-    """A scalar or (n,) vector of non-negative numbers (inf allowed) as (n,)."""
+    """A scalar or (n,) vector of non-negative numbers (inf allowed) as (n,); None: `default` for
+    every joint (scara_sym.checks.per_joint, the one wording)."""
     if x is None:
         return np.full(n, default)
-    try:
-        arr = np.asarray(x, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{who}: {name} must be a number or {n} numbers, got {x!r}") from None
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    if arr.shape != (n,):
-        raise InputError(f"{who}: {name} must be a number or have shape ({n},), got shape {arr.shape}")
-    bad = np.flatnonzero(np.isnan(arr) | (arr < 0))
-    if bad.size:
-        raise InputError(f"{who}: {name} must be >= 0 at every joint; joint {bad[0] + 1} has {arr[bad[0]]}")
-    return arr
+    return checks.per_joint(x, n, name, who, nonnegative=True, finite=False)
 
 
 def _fmt(v) -> str:

@@ -277,10 +277,10 @@ def test_reference_forms_agree(robot):
     (lambda: control.PD(np.ones((3, 3)), 1.0, Q_MID), "Kp must be a scalar"),
     (lambda: control.PD(1.0, np.nan, Q_MID), "Kd is not finite"),
     (lambda: control.PD(1.0, 1.0, [0, 0, 0]), "constant target must have shape"),
-    (lambda: control.Saturated(control.PD(1, 1, Q_MID), limits=[1, 2]), "limits must be"),
+    (lambda: control.Saturated(control.PD(1, 1, Q_MID), limits=[1, 2]), "'limits' must be"),
     (lambda: control.Saturated(lambda t, q, qd: q), "plain Python callable"),
     (lambda: control.Discrete(control.PD(1, 1, Q_MID), 0.0), "rate must be positive"),
-    (lambda: control.Sensor(control.PD(1, 1, Q_MID), resolution=-1.0), "resolution must be >= 0"),
+    (lambda: control.Sensor(control.PD(1, 1, Q_MID), resolution=-1.0), "'resolution' must be >= 0"),
     (lambda: control.Sensor(control.PD(1, 1, Q_MID), velocity="estimated"), "velocity must be"),
     (lambda: control.ComputedTorque("robot", 1.0, 1.0, Q_MID), "model must be a Robot"),
 ])
