@@ -80,9 +80,9 @@ def pinocchio_loop(side, q0, qd0, Kp, Kd, q_des, dt: float, steps: int):
     return out
 
 
-def repeated_simulate(robot, t_final: float, dt: float, calls: int) -> dict:
+def repeated_simulate(robot, t_final: float, dt: float, calls: int, compiled: bool = False) -> dict:
     """What a gain sweep pays per call: `robot.simulate(control.PD(Kp_i, Kd_i, Q_DES), q0, qd0, t_final,
-    dt)` with the default options and new gains on every call (KP, KD scaled by 1 + i/100 on call i),
+    dt, compiled=compiled)` with new gains on every call (KP, KD scaled by 1 + i/100 on call i),
     from rest at zero. One warm-up call first (it may build what later calls reuse), then `calls`
     timed calls: their mean and best [s]. The regulator lets the prismatic joint sag below its limit
     under gravity (bench_sim's own loops ignore the limits): that JointLimitWarning is silenced."""
@@ -95,7 +95,7 @@ def repeated_simulate(robot, t_final: float, dt: float, calls: int) -> dict:
         scale = 1.0 + 0.01 * i
         pd = control.PD(KP * scale, KD * scale, Q_DES)
         t0 = time.perf_counter()
-        robot.simulate(pd, q0, qd0, t_final, dt)
+        robot.simulate(pd, q0, qd0, t_final, dt, compiled=compiled)
         return time.perf_counter() - t0
 
     with warnings.catch_warnings():
@@ -103,7 +103,8 @@ def repeated_simulate(robot, t_final: float, dt: float, calls: int) -> dict:
         call(0)
         times = [call(i) for i in range(1, max(1, int(calls)) + 1)]
     return {"calls": len(times), "mean_s": float(np.mean(times)), "best_s": float(min(times)),
-            "call": f"robot.simulate(control.PD(Kp_i, Kd_i, q_des), q0, qd0, {t_final:g}, {dt:g})",
+            "call": f"robot.simulate(control.PD(Kp_i, Kd_i, q_des), q0, qd0, {t_final:g}, {dt:g}"
+                    + (", compiled=True)" if compiled else ")"),
             "gains": "Kp, Kd scaled by 1 + i/100 on call i"}
 
 
@@ -158,7 +159,8 @@ def measure(t_final: float = 5.0, dt: float = 1e-3, repeat: int = 20, pin_repeat
     res["repeated_simulate"] = None
     calls = repeat if repeated is None else repeated
     if calls > 0:
-        rep = repeated_simulate(robot, t_final, dt, calls)
+        compiled_loop = res.get("casadi_compiled_s") is not None  # like with like: the same kind of loop
+        rep = repeated_simulate(robot, t_final, dt, calls, compiled=compiled_loop)
         loop_s = res.get("casadi_compiled_s", res["casadi_interpreted_s"])
         rep.update(loop="compiled" if res.get("casadi_compiled_s") is not None else "interpreted", loop_s=loop_s,
                    ratio=rep["mean_s"] / loop_s)
