@@ -91,7 +91,6 @@ def read_generated(folder: str | Path) -> tuple[RobotSpec, types.ModuleType, dic
     return spec, mod, manifest
 
 
-
 #: the Functions a Robot method of the same name wraps (quantities.methods())
 _METHODS = tuple(q.name for q in quantities.methods())
 
