@@ -23,8 +23,8 @@ import numpy as np
 from ._calls import FastFunction
 from .compiled import select_backend
 from .derive import quantities  # the table of quantities (plain Python, no sympy)
-from .errors import GeneratedCodeError, InputError, ScaraSymError
-from .spec import LINK_PARAMS, RobotSpec, parse_robot
+from .errors import GeneratedCodeError, InputError, RobotFileError, ScaraSymError
+from .spec import LINK_PARAMS, PARAM_RULES, RobotSpec, inertia_problem, parse_robot
 
 DEFAULT_ROBOT = "scara_tutorial"
 
@@ -194,9 +194,6 @@ class Robot:
         payload's inertia positive semi-definite with principal moments obeying the triangle
         inequality, magnitudes within the reader's bounds.
         """
-        from .spec import PARAM_RULES, inertia_problem
-        from .errors import RobotFileError
-
         try:
             mp = float(mass)
             cp = np.asarray(com, dtype=float)
