@@ -41,6 +41,7 @@ import casadi as ca
 import numpy as np
 
 from .errors import InputError
+from .native import MAX_IN, MAX_OUT
 
 _ND = np.ndarray
 _F64 = np.dtype(np.float64)
@@ -154,9 +155,11 @@ class _Chunked:
     kind = "compiled"
     TAIL_CALLS = 6
 
-    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes):
-        """maps: [(K, compiled f.map(K)), (k, compiled f.map(k))] (the second optional), K > k."""
+    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes, entry=None):
+        """maps: [(K, compiled f.map(K)), (k, compiled f.map(k))] (the second optional), K > k;
+        entry: (address, memory) of f's C function for scara_sym.native, or None."""
         self.single = single
+        self.entry = entry
         maps = sorted(maps, key=lambda m: -m[0])
         self.sizes = [size for size, _ in maps]
         self.maps = [fm for _, fm in maps]
@@ -286,6 +289,8 @@ class FastFunction:
         self._backend = backend
         self._engine = None
         self._buf = None  # keeps the single-call FunctionBuffer alive
+        self.native = None  # the C call of scara_sym.native (a compiled engine with a native call path)
+        self.call = self._first_call  # what calling this FastFunction runs (native, else the Python call)
         if backend is None or backend.kind == "interpreted":
             self._use(_Interpreted(self._rm))
         else:
@@ -307,8 +312,7 @@ class FastFunction:
         if built is None:
             self._use(_Interpreted(self._rm))
         else:
-            single, maps = built
-            self._use(_Chunked(single, maps, self.in_sizes, self._eng_sizes))
+            self._use(_Chunked(built.single, built.maps, self.in_sizes, self._eng_sizes, built.entry))
 
     def _use_interpreter(self) -> None:
         """Evaluate with the SX virtual machine from now on (the compiled backend failed)."""
@@ -322,7 +326,21 @@ class FastFunction:
         for j, o in enumerate([*self._out, self._check]):
             buf.set_res(j, memoryview(o))
         self._buf, self._engine = buf, engine
-        type(self).__call__ = staticmethod(self._specialised(trig))
+        self._python = self._specialised(trig)
+        self.native = self._native_call(engine)
+        self.call = self.native or self._python
+        type(self).__call__ = staticmethod(self.call)
+
+    def _native_call(self, engine):
+        """The C call of scara_sym.native for a compiled engine (its fallback: the Python call), or None."""
+        make = getattr(self._backend, "native", None) if engine.kind == "compiled" else None
+        make = make() if make is not None else None
+        if make is None or engine.entry is None or self.n_in > MAX_IN or len(self.shapes) >= MAX_OUT:
+            return None
+        single = engine.single
+        address, mem = engine.entry
+        return make(address, mem, self.in_sizes, self.shapes,
+                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), self._python)
 
     def _first_call(self, *args):
         self._materialise()
@@ -467,6 +485,8 @@ class FastFunction:
             if a.ndim != 2 or a.shape[1] != s or a.shape[0] != arrays[0].shape[0]:
                 raise InputError(f"{self.name}: batch argument '{name}' must have shape (N, {s}) with one N, "
                                  f"got {', '.join(str(x.shape) for x in arrays)}")
+        if self.native is not None:  # its own C loop; anything unusual comes back to _batch via the Python call
+            return self.native(*arrays)
         return self._batch(arrays, arrays[0].shape[0])
 
     def _batch(self, arrays, N: int):

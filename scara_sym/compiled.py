@@ -54,18 +54,21 @@ import secrets
 import shlex
 import shutil
 import subprocess
+import sys
 import time
 import warnings
 import weakref
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import casadi as ca
 
 from .errors import InputError, ScaraSymError
 
 __all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "CacheWarning", "Compiler",
-           "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build"]
+           "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build", "Built",
+           "native_maker"]
 
 #: points per call of the compiled map: a batch of N points is ceil(N / CHUNK) calls ...
 CHUNK = 1024
@@ -181,12 +184,14 @@ def _sha256_file(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_in_name: bool = True) -> Path:
+def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_in_name: bool = True,
+             extra: tuple[str, ...] = ()) -> Path:
     """Build `source` into a shared library in `folder`, atomically, and return its path:
     `<stem>-<sha256 of the library>.so` (or `<stem>.so` without checksum_in_name), the C source
     kept beside it as <stem>.c. The build happens in a private temporary folder inside `folder`,
     compiling `<stem>.c` from there (so that the library's bytes depend on the source and the
-    compiler only, not on a temporary name), and the results are moved into place with os.replace."""
+    compiler only, not on a temporary name), and the results are moved into place with os.replace.
+    extra: more compiler arguments (include folders), after FLAGS."""
     work = folder / f"{stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}"
     shown = " ".join(compiler.command)
     try:
@@ -194,7 +199,7 @@ def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_
         (work / f"{stem}.c").write_text(source, encoding="utf-8")
         t0 = time.perf_counter()
         try:
-            p = _run([compiler.path, *compiler.command[1:], *FLAGS, f"{stem}.c", "-o", "lib.so", "-lm"], cwd=work)
+            p = _run([compiler.path, *compiler.command[1:], *FLAGS, *extra, f"{stem}.c", "-o", "lib.so", "-lm"], cwd=work)
         except (OSError, subprocess.SubprocessError) as e:
             raise CompileError(f"the C compiler {shown!r} does not run ({e})") from None
         if p.returncode != 0 or not (work / "lib.so").is_file():
@@ -214,10 +219,10 @@ _CHECKED_NAME = re.compile(r"(?P<key>[0-9a-f]{64})-(?P<sha>[0-9a-f]{64})\.so")
 _KEY_SYMBOL = "scara_sym_key"
 
 
-def _key_function(key: str) -> str:
+def _key_function(key: str, export: str = "CASADI_SYMBOL_EXPORT ") -> str:
     """C for the function every library exports: the key of its cache entry."""
     return (f"\n/* the cache key of this library (scara_sym.compiled) */\n"
-            f"CASADI_SYMBOL_EXPORT const char* {_KEY_SYMBOL}(void) {{ return \"{key}\"; }}\n")
+            f"{export}const char* {_KEY_SYMBOL}(void) {{ return \"{key}\"; }}\n")
 
 
 def _verified(folder: Path, key: str) -> tuple[Path | None, list[tuple[Path, str]]]:
@@ -279,10 +284,46 @@ def _static_helpers(source: str) -> str:
     return re.sub(r"^casadi_real (casadi_\w+)\(", r"static casadi_real \1(", source, flags=re.M)
 
 
-def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL_CHUNK)):
-    """(single, [(K, mapped), ...]): f and f.map(K, "serial") for each K in `chunks`, as compiled
-    Functions (casadi.external) from one library in `folder`, built if missing, rebuilt (with a
-    CacheWarning) if the one there fails verification. Raises CompileError."""
+class Built(NamedTuple):
+    """What `build` gives for a Function f: the compiled f and maps, and f's C entry point."""
+    single: ca.Function              # f, compiled (casadi.external)
+    maps: list                       # [(K, compiled f.map(K)), ...], K decreasing
+    entry: tuple[int, int] | None    # (address of f's C function, its memory) for scara_sym.native, or None
+
+
+def _cached_library(source: str, folder: Path, key: str, compiler: Compiler, name: str, load, extra=()):
+    """load(path) of the verified library of cache entry `key` in `folder`: built from `source` if
+    missing, rebuilt (with a CacheWarning) if the one there fails verification, or does not load,
+    or reports another key (load raises _Untrusted / CompileError). Raises CompileError."""
+    target, bad = _verified(folder, key)
+    fresh = target is None
+    for path, why in bad:
+        _distrust(path, why, name, rebuilt=fresh)
+    if fresh:
+        target = _compile(source, folder, key, compiler, extra=extra)
+    while True:  # at most twice: a cached library that does not load, or reports another key, is rebuilt once
+        try:
+            return load(target)
+        except _Untrusted as e:
+            if fresh:
+                try:
+                    target.unlink()
+                except OSError:
+                    pass
+                raise CompileError(f"{target}: the library just built for {name} is wrong: {e}") from None
+            _distrust(target, str(e), name, rebuilt=True)
+        except CompileError:
+            if fresh:
+                raise
+            _log.info("rebuilding %s: it does not load", target)
+        target, fresh = _compile(source, folder, key, compiler, extra=extra), True
+
+
+def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL_CHUNK)) -> Built:
+    """Built(single, [(K, mapped), ...], entry): f and f.map(K, "serial") for each K in `chunks`, as
+    compiled Functions (casadi.external) from one library in `folder`, and the address of f's C
+    function, built if missing, rebuilt (with a CacheWarning) if the one there fails verification.
+    Raises CompileError."""
     base = f"scara_sym_{f.name()}"
     chunks = sorted({int(k) for k in chunks}, reverse=True)
     mapped = [f.map(f"{base}_map{k}", "serial", k, [], []) for k in chunks]
@@ -294,48 +335,32 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
     if key in _LOADED:
         return _LOADED[key]
-    folder = Path(folder)
     source += _key_function(key)
-    target, bad = _verified(folder, key)
-    fresh = target is None
-    for path, why in bad:
-        _distrust(path, why, f.name(), rebuilt=fresh)
-    if fresh:
-        target = _compile(source, folder, key, compiler)
-    while True:  # at most twice: a cached library that does not load, or reports another key, is rebuilt once
-        try:
-            loaded = _load(f, mapped, target, key)
-            break
-        except _Untrusted as e:
-            if fresh:
-                try:
-                    target.unlink()
-                except OSError:
-                    pass
-                raise CompileError(f"{target}: the library just built for {f.name()} is wrong: {e}") from None
-            _distrust(target, str(e), f.name(), rebuilt=True)
-        except CompileError:
-            if fresh:
-                raise
-            _log.info("rebuilding %s: it does not load", target)
-        target, fresh = _compile(source, folder, key, compiler), True
+    loaded = _cached_library(source, Path(folder), key, compiler, f.name(), lambda target: _load(f, mapped, target, key))
     if len(_LOADED) >= _LOADED_MAX:
         _LOADED.pop(next(iter(_LOADED)))
     _LOADED[key] = loaded
     return loaded
 
 
-def _load(f: ca.Function, mapped, target: Path, key: str):
+def _reported_key(lib, target: Path) -> str:
+    """The key a loaded library reports; _Untrusted when it exports none."""
+    try:
+        reported = getattr(lib, _KEY_SYMBOL)
+    except AttributeError:
+        raise _Untrusted(f"it exports no {_KEY_SYMBOL}() (not built by scara-sym)") from None
+    reported.restype, reported.argtypes = ctypes.c_char_p, []
+    return reported().decode("ascii", "replace")
+
+
+def _load(f: ca.Function, mapped, target: Path, key: str) -> Built:
     """The compiled Functions from the verified library `target`, after it has reported `key`.
     Raises _Untrusted (another key) or CompileError (does not load, or does not match f)."""
     try:
-        reported = getattr(ctypes.CDLL(str(target)), _KEY_SYMBOL)
-        reported.restype, reported.argtypes = ctypes.c_char_p, []
-        reported = reported().decode("ascii", "replace")
-    except AttributeError:
-        raise _Untrusted(f"it exports no {_KEY_SYMBOL}() (not built by scara-sym)") from None
+        lib = ctypes.CDLL(str(target))
     except OSError as e:
         raise CompileError(f"{target}: cannot load the compiled {f.name()} ({str(e).strip()[:200]})") from None
+    reported = _reported_key(lib, target)
     if reported != key:
         raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}... "
                          f"(the library of another Function or parameter set)")
@@ -351,7 +376,86 @@ def _load(f: ca.Function, mapped, target: Path, key: str):
                 and all(g.sparsity_out(i) == ref.sparsity_out(i) for i in range(ref.n_out())))
         if not same:
             raise CompileError(f"{target}: the compiled {g.name()} does not match its Function's inputs and outputs")
-    return single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)]
+    return Built(single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)], _entry(lib, f.name()))
+
+
+def _entry(lib, name: str) -> tuple[int, int] | None:
+    """(address, memory) of the C function `name` of a loaded CasADi library, or None when its
+    integers are not the 64-bit ones scara_sym.native expects."""
+    try:
+        int_size = getattr(lib, f"scara_sym_{name}_casadi_int_size")
+        int_size.restype, int_size.argtypes = ctypes.c_int, []
+        checkout = getattr(lib, f"{name}_checkout")
+        checkout.restype, checkout.argtypes = ctypes.c_int, []
+        address = ctypes.cast(getattr(lib, name), ctypes.c_void_p).value
+    except AttributeError:
+        return None
+    if int_size() != 8 or not address:
+        return None
+    return address, checkout()
+
+
+# -------------------------------------------------------------------------------------------------
+# the native call path (scara_sym.native): one extension per compiler, Python and numpy
+
+# (compiler identity, folder) -> make, or why there is none
+_NATIVE: dict[tuple[str, str], object] = {}
+
+
+def _native_flags() -> tuple[tuple[str, ...], str]:
+    """(the include arguments for Python's and numpy's headers, what the cache key covers of them)."""
+    import sysconfig
+
+    import numpy
+
+    py, npy = sysconfig.get_paths()["include"], numpy.get_include()
+    if not (Path(py) / "Python.h").is_file():
+        raise CompileError(f"no Python.h in {py} (install Python's development headers)")
+    identity = "\n".join([sys.version, sysconfig.get_config_var("SOABI") or "", py, f"numpy {numpy.__version__}", npy])
+    return ("-I", py, "-I", npy), identity
+
+
+def native_maker(compiler: Compiler, folder: Path):
+    """scara_sym.native's `make`, from its library in `folder`/native (built once per compiler, Python
+    and numpy; verified like every library: checksum in the name, key reported); CompileError says why not."""
+    got = _NATIVE.get((compiler.identity, str(folder)))
+    if got is None:
+        try:
+            got = _native_maker(compiler, Path(folder) / "native")
+        except CompileError as e:
+            got = str(e)
+        _NATIVE[(compiler.identity, str(folder))] = got
+    if isinstance(got, str):
+        raise CompileError(got)
+    return got
+
+
+def _native_maker(compiler: Compiler, folder: Path):
+    from .native import ENTRY, SOURCE
+
+    extra, identity = _native_flags()
+    key = hashlib.sha256((SOURCE + "\0" + compiler.identity + "\0" + identity).encode()).hexdigest()
+
+    def load(target: Path):
+        try:
+            lib = ctypes.PyDLL(str(target))
+        except OSError as e:
+            raise CompileError(f"{target}: cannot load the native call path ({str(e).strip()[:200]})") from None
+        reported = _reported_key(lib, target)
+        if reported != key:
+            raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}...")
+        try:
+            entry = getattr(lib, ENTRY)
+        except AttributeError:
+            raise CompileError(f"{target}: it exports no {ENTRY}()") from None
+        entry.restype, entry.argtypes = ctypes.py_object, []
+        try:
+            return entry()
+        except Exception as e:  # numpy's C API would not import
+            raise CompileError(f"{target}: the native call path does not start ({e})") from None
+
+    source = SOURCE + _key_function(key, export="")
+    return _cached_library(source, folder, key, compiler, "the native call path", load, extra)
 
 
 # -------------------------------------------------------------------------------------------------
@@ -372,6 +476,9 @@ class InterpretedBackend:
     def build(self, f: ca.Function):
         return None
 
+    def native(self):
+        return None
+
     def register(self, user) -> None:
         pass
 
@@ -387,11 +494,14 @@ class CompiledBackend:
     """Builds each Function on its first call (`build`); in non-strict mode a failure warns once
     and switches every FastFunction of this backend to the interpreter."""
 
-    def __init__(self, compiler: Compiler, folder: Path, strict: bool = False, chunks=None):
+    def __init__(self, compiler: Compiler, folder: Path, strict: bool = False, chunks=None, native: bool = True):
         self.compiler, self.folder, self.strict = compiler, Path(folder), strict
         self.chunks = tuple(sorted({int(k) for k in (chunks or (CHUNK, SMALL_CHUNK))}, reverse=True))
         self.failed = _FAILED.get((compiler.identity, str(self.folder)), "") if not strict else ""
         self._users: weakref.WeakSet = weakref.WeakSet()
+        # the native call path (scara_sym.native): None until first asked for; False with native=False
+        self._native = None if native else False
+        self.native_missing = "" if native else "left out (native=False)"
 
     @property
     def kind(self) -> str:
@@ -401,15 +511,29 @@ class CompiledBackend:
     def description(self) -> str:
         if self.failed:
             return f"interpreted (casadi SX VM; {self.failed})"
+        calls = (f"; single calls through numpy buffers: no native call path ({self.native_missing})"
+                 if self.native_missing else "")
         return (f"compiled ({self.compiler.label} {FLAGS[0]}, cache {self.folder}{os.sep}<sha256>.so "
-                f"per function, built on first call)")
+                f"per function, built on first call{calls})")
+
+    def native(self):
+        """scara_sym.native's `make`, or None: no native call path (`native_missing` says why; the
+        Functions still run compiled, through the numpy buffers of scara_sym._calls). Built on the
+        first call; a failure is logged (INFO) and remembered, never raised: the buffer path is the fallback."""
+        if self._native is None:
+            try:
+                self._native = native_maker(self.compiler, self.folder)
+            except CompileError as e:
+                self._native, self.native_missing = False, str(e)
+                _log.info("no native call path: %s", e)
+        return self._native or None
 
     def register(self, user) -> None:
         """A FastFunction to switch to the interpreter should building fail (user._use_interpreter())."""
         self._users.add(user)
 
     def build(self, f: ca.Function):
-        """(single, [(K, mapped), ...]) compiled Functions for f, or None: use the interpreter."""
+        """Built(single, [(K, mapped), ...], entry) compiled Functions for f, or None: use the interpreter."""
         if self.failed:
             return None
         try:

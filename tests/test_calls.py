@@ -300,11 +300,12 @@ _RACER = textwrap.dedent("""
     print(json.dumps({"backend": robot.backend, "single_equals_batch": bool(np.array_equal(one, tau[3]))}))
 """)
 
-# a compiler that waits (up to 60 s) until two compilations of scara-sym code have started
+# a compiler that waits (up to 60 s) until two compilations of scara-sym code have started (the
+# probe and the native call path, built against Python's headers, go straight through)
 _SLOW_CC = textwrap.dedent("""\
     #!/bin/sh
     case "$*" in
-      *--version*|*probe-*) exec cc "$@" ;;
+      *--version*|*probe-*|*/include/python*) exec cc "$@" ;;
     esac
     touch "$RACE_DIR/started.$$"
     i=0
