@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from .errors import InputError, ScaraSymError, UnreachableError
@@ -26,6 +27,7 @@ LIMIT_TOL = 1e-10
 _ND = np.ndarray
 _F64 = np.dtype(np.float64)
 _TWO_PI = 2 * math.pi
+_atan2, _acos, _sqrt, _isfinite = math.atan2, math.acos, math.sqrt, math.isfinite
 _ORTHO = 1e-6  # |R R^T - I| allowed in a pose's rotation part
 
 
@@ -53,6 +55,31 @@ def _mm(x: float) -> str:
     """Millimetres, with more digits when the figure is small (a margin of 0.0 mm says nothing)."""
     v = x * 1000
     return f"{v:.1f}" if abs(v) >= 1 or v == 0 else f"{v:.4f}"
+
+
+def pose_ik_function(ik: ca.Function, solver: "ScaraIK") -> ca.Function:
+    """pose_ik(T) -> (q, ok): the generated closed form `ik` of a 4x4 pose T (its 16 entries row by
+    row) behind the checks of ScaraIK's one-pose path, as one CasADi Function: q is the first elbow
+    branch (column 0 of ik's q at (x, y, z, atan2(R10, R00))), ok is 1 exactly when the pose is a
+    SCARA's (a rotation about z, R R^T = I within 1e-6, the tool axis as the robot's), z within the
+    stroke, the wrist within reach, and that branch within the joint limits without a 2 pi shift,
+    i.e. when q is what ScaraIK.ik gives without q_ref (the first of ik_all); 0: ask ScaraIK.ik's
+    other paths, which explain failures."""
+    T = ca.SX.sym("T", 16)
+    r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z = ca.vertsplit(T[:12])
+    Q, c, _ = ik(ca.vertcat(x, y, z, ca.atan2(r10, r00)))
+    q = Q[:, 0]
+    zmin, zmax = solver.z_range
+    tests = [r02 == 0, r12 == 0, r20 == 0, r21 == 0, r22 == solver._vertical,
+             ca.fabs(r00 * r00 + r01 * r01 - 1.0) <= _ORTHO, ca.fabs(r10 * r10 + r11 * r11 - 1.0) <= _ORTHO,
+             ca.fabs(r00 * r10 + r01 * r11) <= _ORTHO, z >= zmin - LIMIT_TOL, z <= zmax + LIMIT_TOL,
+             c >= -1.0 - SINGULAR_TOL, c <= 1.0 + SINGULAR_TOL]
+    for j, (lo, hi) in enumerate(solver.qlim.tolist()):
+        tests += [q[j] >= lo, q[j] <= hi]
+    ok = tests[0]
+    for t in tests[1:]:
+        ok = ca.logic_and(ok, t)
+    return ca.Function("pose_ik", [T], [q, ok], ["T"], ["q", "ok"])
 
 
 def poses_to_xyzyaw(pose, tool_down: bool) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -90,7 +117,9 @@ def poses_to_xyzyaw(pose, tool_down: bool) -> tuple[np.ndarray, np.ndarray, bool
 class ScaraIK:
     """The closed-form IK of one Robot (built by Robot; needs the generated `ik` Function)."""
 
-    def __init__(self, robot, fast_ik, geometry: dict):
+    def __init__(self, robot, fast_ik, geometry: dict, backend=None):
+        """fast_ik: the FastFunction of the generated `ik`; backend: the robot's (scara_sym.compiled), for
+        the one-pose call of `pose_ik_function` (compiled backends only)."""
         self.robot = robot
         self.fast = fast_ik
         self.g = geometry
@@ -105,6 +134,7 @@ class ScaraIK:
         self.r_range = self._radius_range()
         # the single-pose fast path's constants, as plain floats
         self._tilt_sign = -1.0 if g["tool_down"] else 1.0
+        self._vertical = self._tilt_sign  # R[2, 2] of a pose whose tool axis is vertical, as the robot's
         self._zmin, self._zmax = self.z_range[0] - LIMIT_TOL, self.z_range[1] + LIMIT_TOL
         (cx, cy), (ux, uy) = g["c0"], g["u3"]
         l1, l2 = float(g["l1"]), float(g["l2"])
@@ -121,6 +151,12 @@ class ScaraIK:
                                 if revolute and hi - lo + 2 * LIMIT_TOL >= _TWO_PI - 1e-9)
         # every revolute range at most one turn: at most one 2 pi shift fits (the fast paths' case)
         self.narrow_limits = not np.any(np.diff(self.qlim[self.revolute], axis=1) > 2 * math.pi + LIMIT_TOL)
+        # one 4x4 pose, no q_ref: the generated `ik` behind the pose's checks, one compiled call
+        self._pose_ik = None
+        if backend is not None and getattr(backend, "kind", "") == "compiled" and self.narrow_limits:
+            from ._calls import FastFunction
+
+            self._pose_ik = FastFunction(pose_ik_function(fast_ik.f, self), backend)
 
     def _radius_range(self) -> tuple[float, float]:
         """Exact wrist-radius range in the plane given joint r2's limits: r(B)^2 = l1^2 + l2^2 + 2 l1 l2 cos B,
@@ -327,11 +363,28 @@ class ScaraIK:
         """ik() of one reachable pose in plain floats (about a microsecond): the closed form of
         derive/inverse_kinematics.py (the generated `ik`, whose batch path agrees with this to
         round-off), branch e = +1 then e = -1. None: use the general path (which explains a failure)."""
-        got = self._single_pose(pose)
-        if got is None:
-            return None
-        x, y, z, yaw, tilt = got
-        if tilt > TILT_TOL or not self._zmin <= z <= self._zmax:
+        if type(pose) is _ND and pose.dtype is _F64 and pose.shape == (4, 4):
+            # the common case, a SCARA's pose: a rotation about z with the tool axis vertical (tilt
+            # exactly 0: TILT_TOL is below acos of the first double under 1), where R R^T = I
+            # within _ORTHO has three entries to check (NaN or inf fails a comparison); anything
+            # else goes through _single_pose
+            r00, r01, r02, x, r10, r11, r12, y, r20, r21, r22, z, b0, b1, b2, b3 = pose.ravel().tolist()
+            if (r02 == r12 == r20 == r21 == 0.0 and r22 == self._vertical
+                    and -_ORTHO <= r00 * r00 + r01 * r01 - 1.0 <= _ORTHO
+                    and -_ORTHO <= r10 * r10 + r11 * r11 - 1.0 <= _ORTHO
+                    and -_ORTHO <= r00 * r10 + r01 * r11 <= _ORTHO and _isfinite(x + y + z + b0 + b1 + b2 + b3)):
+                yaw = _atan2(r10, r00)
+            else:
+                got = self._single_pose(pose)
+                if got is None or got[4] > TILT_TOL:
+                    return None
+                x, y, z, yaw, _ = got
+        else:
+            got = self._single_pose(pose)
+            if got is None or got[4] > TILT_TOL:
+                return None
+            x, y, z, yaw, _ = got
+        if not self._zmin <= z <= self._zmax:
             return None
         cx, cy, ux, uy, psi0, l1, l2, lsq, two_l1l2, b1, b2, z0 = self._consts
         theta = yaw - psi0
@@ -344,7 +397,7 @@ class ScaraIK:
         if not -1.0 - SINGULAR_TOL <= c <= 1.0 + SINGULAR_TOL:
             return None
         c = 1.0 if c > 1.0 else -1.0 if c < -1.0 else c
-        sB, cB, B, phi = l2 * math.sqrt(1.0 - c * c), l1 + c * l2, math.acos(c), math.atan2(wy, wx)
+        sB, cB, B, phi = l2 * _sqrt(1.0 - c * c), l1 + c * l2, _acos(c), _atan2(wy, wx)
         (i1, s1), (i2, s2), (i3, s3), (ip, sp) = self._order
         qp = sp * (z - z0)
         if q_ref is None:
@@ -363,7 +416,7 @@ class ScaraIK:
         full_turn = self._full_turn
         best, best_d = None, math.inf
         for e in (1.0, -1.0):
-            t1 = phi - math.atan2(e * sB, cB) - b1
+            t1 = phi - _atan2(e * sB, cB) - b1
             t2 = e * B - b2 + b1
             q = [0.0, 0.0, 0.0, 0.0]
             q[i1], q[i2], q[i3], q[ip] = s1 * t1, s2 * t2, s3 * (theta - t1 - t2), qp
@@ -408,6 +461,15 @@ class ScaraIK:
         return q
 
     def ik(self, pose, q_ref=None):
+        if self._pose_ik is not None and q_ref is None and type(pose) is _ND and pose.shape == (4, 4):
+            try:
+                q, ok = self._pose_ik.call(pose.reshape(16))
+            except InputError:  # not finite: the paths below say what is wrong, in their words
+                ok = 0.0
+            if ok:
+                return q
+            if self._pose_ik.native is None:  # no native call path: the Python floats below are faster
+                self._pose_ik = None
         if self.narrow_limits:
             single = self._fast_single(pose, q_ref)
             if single is not None:

@@ -253,51 +253,51 @@ class Robot:
     # -- kinematics -------------------------------------------------------------------------------
     def fk(self, q) -> np.ndarray:
         """Tool pose T(q) = base T_01 ... T_{n-1,n} tool: (4, 4), or (N, 4, 4) for a batch."""
-        return self._fast["fk"](q)
+        return self._fast["fk"].call(q)
 
     def link_frames(self, q) -> np.ndarray:
         """World pose of every link frame 0..n, T_i(q) = base T_01 ... T_{i-1,i}: (n+1, 4, 4), or (N, n+1, 4, 4)."""
-        out = self._fast["link_frames"](q)
+        out = self._fast["link_frames"].call(q)
         return np.stack(out, axis=-3)
 
     def jacobian(self, q) -> np.ndarray:
         """Geometric Jacobian of the tool point, world frame, [v; omega] = J(q) qd: (6, n) or (N, 6, n)."""
-        return self._fast["jacobian"](q)
+        return self._fast["jacobian"].call(q)
 
     # -- dynamics ---------------------------------------------------------------------------------
     def mass_matrix(self, q) -> np.ndarray:
         """Joint-space inertia M(q) = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm), rotor inertia
         included: (n, n) or (N, n, n) [kg m^2, kg]."""
-        return self._fast["mass_matrix"](q)
+        return self._fast["mass_matrix"].call(q)
 
     def coriolis(self, q, qd) -> np.ndarray:
         """Coriolis/centrifugal matrix from the Christoffel symbols of M, C(q, qd)_kj = sum_i Gamma_kij qd_i:
         (n, n) or (N, n, n)."""
-        return self._fast["coriolis"](q, qd)
+        return self._fast["coriolis"].call(q, qd)
 
     def gravity_torque(self, q) -> np.ndarray:
         """G(q) = dV/dq: (n,) or (N, n) [N m, N]."""
-        return self._fast["gravity_torque"](q)
+        return self._fast["gravity_torque"].call(q)
 
     def friction_torque(self, qd) -> np.ndarray:
         """F(qd) = B G^2 qd + |G| Tc(sign qd): the torque the motor adds to overcome friction."""
-        return self._fast["friction_torque"](qd)
+        return self._fast["friction_torque"].call(qd)
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
         """tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd): (n,) or (N, n)."""
-        return self._fast["inverse_dynamics"](q, qd, qdd)
+        return self._fast["inverse_dynamics"].call(q, qd, qdd)
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
         """qdd = M^-1 (tau - C qd - G - F), through an LDL^T factorisation of M: (n,) or (N, n)."""
-        return self._fast["forward_dynamics"](q, qd, tau)
+        return self._fast["forward_dynamics"].call(q, qd, tau)
 
     def kinetic_energy(self, q, qd):
         """KE = qd^T M qd / 2, rotors included [J]: a float, or (N,)."""
-        return self._fast["kinetic_energy"](q, qd)
+        return self._fast["kinetic_energy"].call(q, qd)
 
     def potential_energy(self, q):
         """PE = -sum_i m_i g . p_ci, zero at the world origin [J]: a float, or (N,)."""
-        return self._fast["potential_energy"](q)
+        return self._fast["potential_energy"].call(q)
 
     # -- simulation -------------------------------------------------------------------------------
     def simulate(self, controller, q0, qd0, t_final: float, dt: float, method: str = "rk4", **options):
@@ -331,7 +331,8 @@ class Robot:
                                     f"closed-form inverse kinematics")
             from .ik import ScaraIK
 
-            self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY)
+            self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY,
+                                      self._backend)
         return self._ik_solver
 
 
