@@ -40,7 +40,16 @@ saying why; in "compiled" mode it raises CompileError.
 
 FLAGS are portable (no -march=native: the cache may be shared by machines of one type) and keep
 IEEE arithmetic exact (-ffp-contract=off: no fused multiply-add), so that the single Function
-and the mapped one give identical bits, and the interpreter agrees to round-off.
+and the mapped one give identical bits, and the interpreter agrees to round-off; gcc also gets
+GCC_FLAGS (no jump threading, so that sin and cos of one angle become one sincos: the same bits).
+
+The native call path (scara_sym.native, `native_maker`): a small C extension, built once per
+compiler, Python and numpy against their headers into <cache>/compiled/native/ and verified like
+every library (checksum in the name, key reported), calls each Function's compiled C straight
+from numpy arrays, single calls and batches; `build` gives the address of f's C function for it
+(Built.entry). Where it cannot be built (no Python.h, say) the Functions still run compiled,
+through numpy buffers (scara_sym._calls); CompiledBackend.native_missing says why, and so does
+`robot.backend`.
 """
 from __future__ import annotations
 
@@ -67,7 +76,7 @@ import casadi as ca
 from .errors import InputError, ScaraSymError
 
 __all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "CacheWarning", "Compiler",
-           "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build", "Built",
+           "GCC_FLAGS", "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build", "Built",
            "native_maker"]
 
 #: points per call of the compiled map: a batch of N points is ceil(N / CHUNK) calls ...
@@ -76,6 +85,10 @@ CHUNK = 1024
 SMALL_CHUNK = 64
 #: compiler flags (portable across machines of one architecture; exact IEEE arithmetic)
 FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off")
+#: ... and for gcc: no jump threading, which duplicates the paths through CasADi's `arg[i] ? ... : 0`
+#: input reads so that sin(x) and cos(x) of one angle no longer see the same x and stay two libm
+#: calls; without it they become one sincos (the same bits, about a quarter off a batch's time)
+GCC_FLAGS = ("-fno-thread-jumps",)
 #: the values of `backend=` / SCARA_SYM_BACKEND
 BACKENDS = ("auto", "compiled", "interpreted")
 
@@ -104,6 +117,7 @@ class Compiler:
     path: str                 # the executable, resolved
     label: str                # e.g. "gcc 12.2.0"
     identity: str             # what the cache key covers besides the C source
+    flags: tuple[str, ...] = FLAGS  # what it builds with: FLAGS (and GCC_FLAGS for gcc)
 
 
 _COMPILERS: dict[tuple, Compiler | str] = {}
@@ -164,9 +178,11 @@ def _probe(cmd: tuple[str, ...], folder: Path) -> Compiler:
     if p.returncode != 0:
         raise CompileError(f"the C compiler {shown!r} does not work ('{shown} --version': {_why(p)})")
     version = p.stdout or p.stderr
-    identity = "\n".join([os.path.realpath(exe), *cmd[1:], version.strip(), " ".join(FLAGS), platform.system(),
+    label = _label(version, exe)
+    flags = FLAGS + GCC_FLAGS if label.split()[0] == "gcc" else FLAGS
+    identity = "\n".join([os.path.realpath(exe), *cmd[1:], version.strip(), " ".join(flags), platform.system(),
                           platform.machine(), f"casadi {ca.__version__}"])
-    compiler = Compiler(cmd, exe, _label(version, exe), identity)
+    compiler = Compiler(cmd, exe, label, identity, flags)
     probe = f"probe-{hashlib.sha256(identity.encode()).hexdigest()[:24]}"
     if not (folder / f"{probe}.so").is_file():  # built, never loaded
         _compile("int scara_sym_probe(void) { return 42; }\n", folder, probe, compiler, checksum_in_name=False)
@@ -191,7 +207,7 @@ def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_
     kept beside it as <stem>.c. The build happens in a private temporary folder inside `folder`,
     compiling `<stem>.c` from there (so that the library's bytes depend on the source and the
     compiler only, not on a temporary name), and the results are moved into place with os.replace.
-    extra: more compiler arguments (include folders), after FLAGS."""
+    extra: more compiler arguments (include folders), after the compiler's flags."""
     work = folder / f"{stem}.tmp-{os.getpid()}-{secrets.token_hex(4)}"
     shown = " ".join(compiler.command)
     try:
@@ -199,7 +215,8 @@ def _compile(source: str, folder: Path, stem: str, compiler: Compiler, checksum_
         (work / f"{stem}.c").write_text(source, encoding="utf-8")
         t0 = time.perf_counter()
         try:
-            p = _run([compiler.path, *compiler.command[1:], *FLAGS, *extra, f"{stem}.c", "-o", "lib.so", "-lm"], cwd=work)
+            p = _run([compiler.path, *compiler.command[1:], *compiler.flags, *extra, f"{stem}.c", "-o", "lib.so", "-lm"],
+                     cwd=work)
         except (OSError, subprocess.SubprocessError) as e:
             raise CompileError(f"the C compiler {shown!r} does not run ({e})") from None
         if p.returncode != 0 or not (work / "lib.so").is_file():
