@@ -410,3 +410,142 @@ def test_a_failing_build_falls_back_with_a_warning(monkeypatch, tmp_path, interp
     with pytest.raises(compiled.CompileError, match="simulated failure"):
         strict.fk(q)
     assert not list((tmp_path / "compiled").glob("*.tmp-*"))
+
+
+# -- the native call path (scara_sym.native) ------------------------------------------------------------
+
+FAST_PATHS = ("fk", "jacobian", "mass_matrix", "inverse_dynamics", "forward_dynamics", "link_frames", "coriolis",
+              "gravity_torque", "friction_torque", "kinetic_energy", "potential_energy")
+
+
+@pytest.fixture(scope="module")
+def native(comp):
+    """The compiled robot with its native call path (every method called once: built)."""
+    s = _states(1, 3)
+    for method in FAST_PATHS:
+        _call(comp, method, s, 0)
+    if comp._fast["fk"].native is None:
+        pytest.skip(f"no native call path here: {comp.backend}")
+    return comp
+
+
+def test_native_path_is_used_and_matches_the_casadi_calls(native, interp):
+    """Every method's single call and batch through the C extension: bit for bit the compiled
+    Function's own casadi call, to round-off the plain SX Function call (the interpreter)."""
+    s = _states(40, 11)
+    for method in FAST_PATHS:
+        ff = native._fast[method]
+        assert ff.native is not None and ff.call is ff.native, method
+        single = ff._engine.single
+        args = METHOD_ARGS[method].split()
+        batch = _call(native, method, s)
+        for i in range(0, 40, 7):
+            xs = [s[a][i] for a in args]
+            ours = _call(native, method, s, i)
+            raw = single(*xs)  # the compiled Function's casadi call: row-major outputs, then CHECK
+            raw = raw if isinstance(raw, tuple) else (raw,)
+            plain = native.functions[method](*xs)
+            plain = plain if isinstance(plain, tuple) else (plain,)
+            parts = ours if method == "link_frames" else [ours]
+            for got, r, p in zip(parts, raw, plain):
+                got = np.asarray(got)
+                np.testing.assert_array_equal(got.reshape(-1), r.nonzeros(), err_msg=method)  # row-major already
+                np.testing.assert_allclose(got, np.array(p).reshape(got.shape), rtol=1e-13, atol=1e-13, err_msg=method)
+            np.testing.assert_array_equal(batch[i], ours, err_msg=method)  # a batch row = the single call
+            np.testing.assert_allclose(ours, _call(interp, method, s, i), rtol=1e-13, atol=1e-13, err_msg=method)
+
+
+def test_native_batch_equals_the_chunked_engine(native):
+    s = _states(K + 77, 5)
+    for method in ("inverse_dynamics", "fk", "kinetic_energy", "link_frames"):
+        ff = native._fast[method]
+        arrays = [np.ascontiguousarray(s[a]) for a in METHOD_ARGS[method].split()]
+        ours, theirs = ff.call(*arrays), ff._batch(arrays, len(arrays[0]))
+        for a, b in zip(ours if isinstance(ours, tuple) else [ours], theirs if isinstance(theirs, tuple) else [theirs]):
+            np.testing.assert_array_equal(a, b, err_msg=method)
+        np.testing.assert_array_equal(ff.batch(*arrays)[0] if isinstance(ours, tuple) else ff.batch(*arrays),
+                                      ours[0] if isinstance(ours, tuple) else ours)
+
+
+def test_native_path_takes_other_arrays_the_python_way(native):
+    """Strided, read-only, integer, list, big-endian and subclass inputs give the numbers of a plain
+    float64 vector (the C path copies a strided vector; the rest go through the Python call)."""
+    q = np.array([0.3, -0.7, 0.12, 1.1])
+    want = native.mass_matrix(q)
+    wide = np.zeros(8)
+    wide[::2] = q
+    ro = q.copy()
+    ro.setflags(write=False)
+    for x in (wide[::2], q[::-1][::-1], ro, q.tolist(), tuple(q), q.astype(">f8")):
+        np.testing.assert_array_equal(native.mass_matrix(x), want)
+    np.testing.assert_array_equal(native.mass_matrix(np.array([1, 0, 0, 2])), native.mass_matrix([1.0, 0, 0, 2.0]))
+    assert native.kinetic_energy(q, q) == pytest.approx(0.5 * q @ want @ q, rel=1e-13)
+    assert type(native.potential_energy(q)) is float
+    # strided batch rows, and a Fortran-ordered batch: the Python call makes them contiguous
+    Q = np.asfortranarray(np.tile(q, (5, 1)))
+    np.testing.assert_array_equal(native.mass_matrix(Q), np.broadcast_to(want, (5, 4, 4)))
+    np.testing.assert_array_equal(native.mass_matrix(np.tile(np.repeat(q, 2), (5, 1))[:, ::2]), np.broadcast_to(want, (5, 4, 4)))
+    assert native.mass_matrix(np.zeros((0, 4))).shape == (0, 4, 4)
+    with pytest.raises(scara_sym.InputError, match="expected 3 arguments"):
+        native._fast["inverse_dynamics"].call(q, q)
+    with pytest.raises(scara_sym.InputError, match=r"must have shape \(4,\) or \(N, 4\), got shape \(5,\)"):
+        native.fk(np.zeros(5))
+
+
+@pytest.mark.parametrize("value", [np.nan, np.inf, -np.inf])
+def test_native_path_refuses_every_non_finite_input_element(native, value):
+    """NaN / inf anywhere in any input of any fast path: the clear error naming the argument and
+    element (also q1 of the torques, which the SCARA's torques do not depend on), single and batch."""
+    z = np.array([0.3, -0.7, 0.12, 1.1])
+    for method in FAST_PATHS:
+        args = native._fast[method].in_names
+        for a, name in enumerate(args):
+            for e in range(4):
+                xs = [z.copy() for _ in args]
+                xs[a][e] = value
+                with pytest.raises(scara_sym.InputError, match=rf"{method}: argument '{name}' is not finite at element {e}"):
+                    getattr(native, method)(*xs)
+            X = [np.tile(z, (9, 1)) for _ in args]
+            X[a][6, 2] = value
+            with pytest.raises(scara_sym.InputError, match=rf"argument '{name}' is not finite at sample 6, element 2"):
+                getattr(native, method)(*X)
+    np.testing.assert_array_equal(native.inverse_dynamics(z, z, z), native.inverse_dynamics(*(z.copy(),) * 3))
+
+
+def test_without_the_native_path_the_buffers_are_used(monkeypatch, interp):
+    backend = compiled.select_backend("compiled")
+    plain = compiled.CompiledBackend(backend.compiler, backend.folder, strict=True, native=False)
+    robot = scara_sym.load(backend=plain)
+    q = np.array([0.3, -0.7, 0.12, 1.1])
+    np.testing.assert_allclose(robot.inverse_dynamics(q, q, q), interp.inverse_dynamics(q, q, q), rtol=1e-13)
+    ff = robot._fast["inverse_dynamics"]
+    assert ff.engine == "compiled" and ff.native is None
+    assert "no native call path (left out (native=False))" in robot.backend
+    with pytest.raises(scara_sym.InputError, match=r"argument 'q' is not finite at element 0"):
+        robot.inverse_dynamics([np.nan, 0, 0, 0], q, q)
+
+
+def test_ik_of_one_pose_through_its_compiled_function(native):
+    """robot.ik(T) of one 4x4 pose (pose_ik: the generated ik behind the pose checks): the first of
+    ik_all; non-finite entries anywhere in T, bad poses and q_ref take the explaining paths."""
+    rng = np.random.default_rng(4)
+    Q = rng.uniform(native.qlim[:, 0], native.qlim[:, 1], (60, 4))
+    for T in native.fk(Q):
+        np.testing.assert_allclose(native.ik(T), native.ik_all(T)[0], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(native.fk(native.ik(T)), T, rtol=0, atol=1e-12)
+    assert native.closed_form_ik._pose_ik.native is not None
+    T = native.fk(Q[0])
+    for i in range(16):
+        for value in (np.nan, np.inf):
+            bad = T.copy()
+            bad.flat[i] = value
+            with pytest.raises(scara_sym.InputError, match="pose has non-finite entries"):
+                native.ik(bad)
+    tilted = T.copy()
+    tilted[:3, :3] = [[1, 0, 0], [0, 0, -1], [0, 1, 0]]
+    with pytest.raises(scara_sym.UnreachableError, match="tilted"):
+        native.ik(tilted)
+    far = T.copy()
+    far[0, 3] = 5.0
+    with pytest.raises(scara_sym.UnreachableError, match="exceeds r_max"):
+        native.ik(far)
