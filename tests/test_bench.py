@@ -113,8 +113,10 @@ def test_quick_run_writes_every_row_and_prints_the_ratios(tmp_path, capsys):
     # the repeated simulate() call with new gains, against the loop alone
     rep = sim["bench_sim"]["repeated_simulate"]
     assert rep["calls"] == res["timing"]["sim_repeat"] and _positive_finite(rep["mean_s"])
-    assert sim["repeated_simulate_us"] == pytest.approx(rep["mean_s"] * 1e6)
-    assert sim["repeated_simulate_ratio"] == pytest.approx(rep["mean_s"] / rep["loop_s"])
+    assert _positive_finite(rep["best_s"]) and rep["best_s"] <= rep["mean_s"]
+    assert sim["repeated_simulate_us"] == pytest.approx(rep["best_s"] * 1e6)  # best against best: like with like
+    assert sim["repeated_simulate_ratio"] == pytest.approx(rep["best_s"] / rep["loop_s"])
+    assert rep["mean_ratio"] == pytest.approx(rep["mean_s"] / rep["loop_s"])
     assert "  repeated simulate " in out and "x the loop alone" in out
     if HAVE_PIN:
         assert sim["ratio"] == pytest.approx(sim["bench_sim"]["pinocchio_s"] * 1e6 / sim["scara_sym_us"])

@@ -19,8 +19,8 @@ One run measures, for one robot:
 * 5 s of closed-loop PD at 1 ms (5,000 RK4 steps, scara_sym.bench_sim): the compiled CasADi loop
   against an RK4 loop in Python around Pinocchio's aba and around roboticstoolbox's accel, and
   the repeated `robot.simulate(control.PD(Kp_i, Kd_i, q_des), q0, qd0, 5.0, 0.001)` call with new
-  gains each time against the loop alone (on the default robot only: bench_sim's regulator is
-  written for it).
+  gains each time against the loop alone, the best call against the loop's best run (on the
+  default robot only: bench_sim's regulator is written for it).
 
 The peers are optional; each column is filled when its package is installed:
 

@@ -61,7 +61,7 @@ def format_table(res: dict) -> str:
         if kind == "simulation" and section and section[0].get("repeated_simulate_us") is not None:
             r = section[0]
             lines.append(f"  {'repeated simulate':<20}{fmt(r['repeated_simulate_us'] * 1e-3)}  ms per simulate() call "
-                         f"with new gains = {r['repeated_simulate_ratio']:.1f}x the loop alone (aim <= 2x)")
+                         f"with new gains = {r['repeated_simulate_ratio']:.2f}x the loop alone (best of each; aim <= 2x)")
     lines.append("ratio = peer time / scara-sym time (> 1: scara-sym faster), for pinocchio and rtb-python alike.")
     lines.append("scara-sym: the Robot method, numpy in and out (a batch: one call with (N, n) arrays).")
     lines.append("casadi call: robot.functions[name](numpy args), the ordinary casadi call, returning a DM "

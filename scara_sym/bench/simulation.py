@@ -84,7 +84,7 @@ def repeated_simulate(robot, t_final: float, dt: float, calls: int, compiled: bo
     """What a gain sweep pays per call: `robot.simulate(control.PD(Kp_i, Kd_i, Q_DES), q0, qd0, t_final,
     dt, compiled=compiled)` with new gains on every call (KP, KD scaled by 1 + i/100 on call i),
     from rest at zero. One warm-up call first (it may build what later calls reuse), then `calls`
-    timed calls: their mean and best [s]. The regulator lets the prismatic joint sag below its limit
+    timed calls: their mean and best [s] (the benchmark's ratio: the best, against the loop's best). The regulator lets the prismatic joint sag below its limit
     under gravity (bench_sim's own loops ignore the limits): that JointLimitWarning is silenced."""
     from .. import control
     from ..simulate import JointLimitWarning
@@ -162,8 +162,10 @@ def measure(t_final: float = 5.0, dt: float = 1e-3, repeat: int = 20, pin_repeat
         compiled_loop = res.get("casadi_compiled_s") is not None  # like with like: the same kind of loop
         rep = repeated_simulate(robot, t_final, dt, calls, compiled=compiled_loop)
         loop_s = res.get("casadi_compiled_s", res["casadi_interpreted_s"])
+        # like with like: the best of the calls against the best of the loop's runs (every time in
+        # this benchmark is a best of repeats; the mean, kept too, carries the shared machine's spells)
         rep.update(loop="compiled" if res.get("casadi_compiled_s") is not None else "interpreted", loop_s=loop_s,
-                   ratio=rep["mean_s"] / loop_s)
+                   ratio=rep["best_s"] / loop_s, mean_ratio=rep["mean_s"] / loop_s)
         res["repeated_simulate"] = rep
     res["final_q"] = x_interp[-1, :robot.n].tolist()
     return res
@@ -185,7 +187,7 @@ def format_report(res: dict) -> str:
         rows.append(("simulate(..., compiled=True), whole call", res["simulate_call_s"]))
     rep = res.get("repeated_simulate")
     if rep is not None:
-        rows.append((f"simulate() with new gains each call (mean of {rep['calls']})", rep["mean_s"]))
+        rows.append((f"simulate() with new gains each call (best of {rep['calls']})", rep["best_s"]))
     if res.get("pinocchio_s") is not None:
         rows.append((f"pinocchio {res['pinocchio']} aba, RK4 loop in python", res["pinocchio_s"]))
     width = max(len(r[0]) for r in rows)
@@ -215,9 +217,9 @@ def format_report(res: dict) -> str:
 def repeated_line(rep: dict) -> str:
     """The repeated-simulate result in one line: its cost per call against the loop alone."""
     verdict = "meets" if rep["ratio"] <= REPEATED_AIM else "MISSES"
-    return (f"repeated simulate: {rep['call']} with new gains each call: {rep['mean_s'] * 1e3:.2f} ms per call "
-            f"(best {rep['best_s'] * 1e3:.2f} ms) = {rep['ratio']:.1f}x the {rep['loop']} loop alone "
-            f"({rep['loop_s'] * 1e3:.2f} ms; {verdict} the aim of <= {REPEATED_AIM:g}x)")
+    return (f"repeated simulate: {rep['call']} with new gains each call: best {rep['best_s'] * 1e3:.2f} ms per call "
+            f"= {rep['ratio']:.2f}x the {rep['loop']} loop alone (best {rep['loop_s'] * 1e3:.2f} ms; {verdict} the aim "
+            f"of <= {REPEATED_AIM:g}x; mean of {rep['calls']} calls {rep['mean_s'] * 1e3:.2f} ms)")
 
 
 def sim_row(settings: dict, have_pin: bool, rside, say) -> dict:
@@ -239,7 +241,7 @@ def sim_row(settings: dict, have_pin: bool, rside, say) -> dict:
     row["casadi_interpreted_us"] = s["casadi_interpreted_s"] * 1e6
     row["simulate_call_us"] = s["simulate_call_s"] * 1e6 if s.get("simulate_call_s") is not None else None
     rep = s["repeated_simulate"]
-    row["repeated_simulate_us"] = rep["mean_s"] * 1e6 if rep is not None else None
+    row["repeated_simulate_us"] = rep["best_s"] * 1e6 if rep is not None else None
     row["repeated_simulate_ratio"] = rep["ratio"] if rep is not None else None
     row["pinocchio_calls"] = PIN_CALLS[SIM]
     if s.get("pinocchio_s") is not None:
@@ -247,7 +249,7 @@ def sim_row(settings: dict, have_pin: bool, rside, say) -> dict:
         row["max_rel_diff"] = s["max_state_diff"]
     say(f"  {SIM}: scara-sym {best * 1e3:.3f} ms"
         + (f", pinocchio {s['pinocchio_s'] * 1e3:.1f} ms" if s.get("pinocchio_s") is not None else "")
-        + (f"; repeated simulate {rep['mean_s'] * 1e3:.2f} ms per call" if rep is not None else ""))
+        + (f"; repeated simulate {rep['best_s'] * 1e3:.2f} ms per call" if rep is not None else ""))
     if rside is not None:
         robot = scara_sym.load()
         q0 = qd0 = np.zeros(robot.n)
