@@ -360,27 +360,29 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     return loaded
 
 
-def _reported_key(lib, target: Path) -> str:
-    """The key a loaded library reports; _Untrusted when it exports none."""
+def _open(loader, target: Path, key: str, what: str):
+    """The verified library `target` opened with `loader` (ctypes.CDLL, or PyDLL for the native call
+    path) once it has reported `key`. Raises _Untrusted (no key, another key) or CompileError."""
+    try:
+        lib = loader(str(target))
+    except OSError as e:
+        raise CompileError(f"{target}: cannot load {what} ({str(e).strip()[:200]})") from None
     try:
         reported = getattr(lib, _KEY_SYMBOL)
     except AttributeError:
         raise _Untrusted(f"it exports no {_KEY_SYMBOL}() (not built by scara-sym)") from None
     reported.restype, reported.argtypes = ctypes.c_char_p, []
-    return reported().decode("ascii", "replace")
+    reported = reported().decode("ascii", "replace")
+    if reported != key:
+        raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}... "
+                         f"(the library of another Function or parameter set)")
+    return lib
 
 
 def _load(f: ca.Function, mapped, target: Path, key: str) -> Built:
     """The compiled Functions from the verified library `target`, after it has reported `key`.
     Raises _Untrusted (another key) or CompileError (does not load, or does not match f)."""
-    try:
-        lib = ctypes.CDLL(str(target))
-    except OSError as e:
-        raise CompileError(f"{target}: cannot load the compiled {f.name()} ({str(e).strip()[:200]})") from None
-    reported = _reported_key(lib, target)
-    if reported != key:
-        raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}... "
-                         f"(the library of another Function or parameter set)")
+    lib = _open(ctypes.CDLL, target, key, f"the compiled {f.name()}")
     try:
         single = ca.external(f.name(), str(target))
         maps = [ca.external(fm.name(), str(target)) for fm in mapped]
@@ -454,13 +456,7 @@ def _native_maker(compiler: Compiler, folder: Path):
     key = hashlib.sha256((SOURCE + "\0" + compiler.identity + "\0" + identity).encode()).hexdigest()
 
     def load(target: Path):
-        try:
-            lib = ctypes.PyDLL(str(target))
-        except OSError as e:
-            raise CompileError(f"{target}: cannot load the native call path ({str(e).strip()[:200]})") from None
-        reported = _reported_key(lib, target)
-        if reported != key:
-            raise _Untrusted(f"it was built for the cache entry {reported[:16]}..., not {key[:16]}...")
+        lib = _open(ctypes.PyDLL, target, key, "the native call path")
         try:
             entry = getattr(lib, ENTRY)
         except AttributeError:

@@ -228,20 +228,19 @@ class RtbSide:
         self.ik_tol = float(ik_tol)
         self.version = getattr(rtb, "__version__", None)
 
-    # one configuration
-    def single(self, name: str, q, qd, qdd, tau):
+    # one configuration (q, qd, qdd, tau (n,)) or a batch of N points ((N, n) each): rtb's calls take
+    # either, except ets.jacob0 (a Python loop over a batch)
+    def _calls(self, name: str, q, qd, qdd, tau, batch: bool):
         r, ets = self.robot, self.ets
-        if name == "fk":
-            return lambda: ets.eval(q)
-        if name == "jacobian":
-            return lambda: ets.jacob0(q)
-        if name == "mass_matrix":
-            return lambda: r.inertia(q)
-        if name == "inverse_dynamics":
-            return lambda: r.rne(q, qd, qdd)
-        if name == "forward_dynamics":
-            return lambda: r.accel(q, qd, tau)
-        raise KeyError(name)
+        if name == "jacobian" and batch:
+            jac = ets.jacob0
+            return lambda: np.array([jac(x) for x in q])
+        calls = {"fk": lambda: ets.eval(q), "jacobian": lambda: ets.jacob0(q), "mass_matrix": lambda: r.inertia(q),
+                 "inverse_dynamics": lambda: r.rne(q, qd, qdd), "forward_dynamics": lambda: r.accel(q, qd, tau)}
+        return calls[name]
+
+    def single(self, name: str, q, qd, qdd, tau):
+        return self._calls(name, q, qd, qdd, tau, batch=False)
 
     def others(self, name: str, q):
         """label -> call: the DHRobot's own calls for the quantity (single configuration)."""
@@ -252,21 +251,8 @@ class RtbSide:
             return {RTB_OTHER_CALLS["jacobian"][0]: lambda: r.jacob0(q)}
         return {}
 
-    # a batch of N points
     def batch(self, name: str, Q, QD, QDD, TAU):
-        r, ets = self.robot, self.ets
-        if name == "fk":
-            return lambda: ets.eval(Q)
-        if name == "jacobian":
-            jac = ets.jacob0
-            return lambda: np.array([jac(q) for q in Q])
-        if name == "mass_matrix":
-            return lambda: r.inertia(Q)
-        if name == "inverse_dynamics":
-            return lambda: r.rne(Q, QD, QDD)
-        if name == "forward_dynamics":
-            return lambda: r.accel(Q, QD, TAU)
-        raise KeyError(name)
+        return self._calls(name, Q, QD, QDD, TAU, batch=True)
 
     # inverse kinematics: a list of poses -> the IKSolution of each
     def ik_calls(self, poses):
