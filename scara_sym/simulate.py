@@ -79,7 +79,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from . import control
+from . import checks, control
 from . import plant as plant_model
 from .errors import InputError, ScaraSymError
 from .plant import FIXED_STEP
@@ -443,8 +443,8 @@ class ClosedLoop:
     def run(self, q0, qd0, z0=None):
         """Evaluate the loop from (q0, qd0): (x (N+1, 2n), tau, qdd, v (N+1, n), z (N+1, nz))."""
         n, N, L = self.n, self.N, self.L
-        x0 = np.concatenate([control.state_vector(q0, n, "q0", "ClosedLoop.run"),
-                             control.state_vector(qd0, n, "qd0", "ClosedLoop.run")])
+        x0 = np.concatenate([checks.state_vector(q0, n, "q0", "ClosedLoop.run"),
+                             checks.state_vector(qd0, n, "qd0", "ClosedLoop.run")])
         z0 = np.asarray(self.law.z0(x0[:n], x0[n:]) if z0 is None else z0, dtype=float).reshape(-1)
         if z0.shape != (self.nz,):
             raise InputError(f"simulate: the controller's start state must have {self.nz} entries, got {z0.shape}")
@@ -631,8 +631,8 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     second: names the sample and the joint) or the integrator fails.
     """
     n = robot.n
-    q0 = control.state_vector(q0, n, "q0", "simulate")
-    qd0 = control.state_vector(qd0, n, "qd0", "simulate")
+    q0 = checks.state_vector(q0, n, "q0", "simulate")
+    qd0 = checks.state_vector(qd0, n, "qd0", "simulate")
     t_final, dt = _positive(t_final, "t_final"), _positive(dt, "dt")
     if method not in METHODS:
         raise InputError(f"simulate: method must be one of {', '.join(METHODS)}, got {method!r}")

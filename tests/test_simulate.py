@@ -269,8 +269,8 @@ def test_compiled_loop_gives_the_interpreted_motion(robot, pd):
 # errors
 
 @pytest.mark.parametrize("kwargs, match", [
-    ({"q0": [0, 0, 0]}, r"q0 must have shape \(4,\)"),
-    ({"qd0": [0, 0, np.nan, 0]}, "qd0 is not finite at joint 3"),
+    ({"q0": [0, 0, 0]}, r"simulate: argument 'q0' has 3 elements but 4 are needed \(one per joint\)"),
+    ({"qd0": [0, 0, np.nan, 0]}, r"simulate: argument 'qd0' is not finite at joint 3 \(element 2, value nan"),
     ({"t_final": 1.005, "dt": 0.01}, "whole number of steps"),
     ({"dt": 0.0}, "dt must be positive"),
     ({"t_final": -1.0}, "t_final must be positive"),
