@@ -4,6 +4,7 @@
     qd_max = per_joint(qd_max, n, "qd_max", "via_points", positive=True, finite=False)  # or one for all
     dt = positive_number(dt, "dt", "via_points")
     t = time_vector(t, "quintic")                                     # (N,), N >= 2, increasing
+    P = table(vias, "vias", "via_points", expected="a 2-D array, one via point per row (m, n)")
 
 Each returns a float64 array (or float) or raises InputError "<who>: argument '<name>' ...",
 naming the function, the argument, the joint (1-based; the element index 0-based where a
@@ -15,7 +16,8 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["format_values", "per_joint", "state_vector", "positive_number", "count", "time_vector"]
+__all__ = ["format_values", "per_joint", "state_vector", "positive_number", "count", "time_vector", "table",
+           "first_not_finite"]
 
 
 def format_values(a) -> str:
@@ -126,4 +128,35 @@ def time_vector(t, who: str, name: str = "t") -> np.ndarray:
         k = int(bad[0]) + 1
         raise InputError(f"{who}: argument '{name}' must be strictly increasing, but {name}[{k}] = {float(arr[k])!r} "
                          f"is not greater than {name}[{k - 1}] = {float(arr[k - 1])!r}")
+    return arr
+
+
+def first_not_finite(arr: np.ndarray, name: str, who: str, *, row: str = "row", column: str = "joint",
+                     labels: str | None = None) -> None:
+    """InputError at the first non-finite entry of a 1-D or 2-D array: "<who>: argument '<name>' is
+    not finite at <row> k, <column> j (value v)" (k 0-based, j 1-based, or labels[j]: "xyz")."""
+    bad = np.argwhere(~np.isfinite(arr))
+    if not bad.size:
+        return
+    idx = tuple(int(x) for x in bad[0])
+    where = f"{row} {idx[0]}"
+    if len(idx) > 1:
+        where += f", {labels[idx[1]]}" if labels else f", {column} {idx[1] + 1}"
+    raise InputError(f"{who}: argument '{name}' is not finite at {where} (value {float(arr[idx])!r})")
+
+
+def table(value, name: str, who: str, *, expected: str, columns: int | None = None, min_rows: int = 1,
+          row: str = "row", column: str = "joint", labels: str | None = None) -> np.ndarray:
+    """`value` as a finite 2-D float array, one item per row: `columns` wide (any width > 0 when
+    None) and at least `min_rows` rows, else InputError saying it must be `expected` (a 1-D value
+    gets the hint to write [[...]] for a single row)."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{who}: argument '{name}' must be numbers ({expected}), got {value!r}") from None
+    if (arr.ndim != 2 or arr.shape[1] == 0 or arr.shape[0] < min_rows
+            or (columns is not None and arr.shape[1] != columns)):
+        hint = " (for a single row write [[...]])" if arr.ndim == 1 else ""
+        raise InputError(f"{who}: argument '{name}' must be {expected}, got shape {arr.shape}{hint}")
+    first_not_finite(arr, name, who, row=row, column=column, labels=labels)
     return arr

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .checks import format_values, per_joint, positive_number, state_vector, time_vector
+from .checks import format_values, per_joint, positive_number, state_vector, table, time_vector
 from .errors import InputError
 
 __all__ = ["quintic", "trapezoidal", "via_points", "ViaPointTrajectory", "cartesian_line", "CartesianPath"]
@@ -209,18 +209,7 @@ def via_points(vias, dt, qd_max, t_acc, q0=None) -> ViaPointTrajectory:
     Returns a ViaPointTrajectory (t, q, qd, qdd, via_times, segment durations, ...).
     """
     fname = "via_points"
-    try:
-        P = np.asarray(vias, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument 'vias' must be a 2-D array of numbers, got {vias!r}") from None
-    if P.ndim != 2 or P.shape[1] == 0:
-        hint = " (for a single via point write [[...]])" if P.ndim == 1 else ""
-        raise InputError(f"{fname}: argument 'vias' must be a 2-D array, one via point per row (m, n), "
-                         f"got shape {P.shape}{hint}")
-    bad = np.argwhere(~np.isfinite(P))
-    if bad.size:
-        r, j = (int(x) for x in bad[0])
-        raise InputError(f"{fname}: argument 'vias' is not finite at row {r}, joint {j + 1} (value {float(P[r, j])!r})")
+    P = table(vias, "vias", fname, expected="a 2-D array, one via point per row (m, n)")
     n = P.shape[1]
     if q0 is not None:
         start = state_vector(q0, n, "q0", fname, like="each row of 'vias'")

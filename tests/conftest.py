@@ -1,10 +1,12 @@
 """Shared fixtures: the robots under test, and a private derivation cache for the session."""
 from __future__ import annotations
 
+import math
 import os
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 # derived robot files go to a cache private to this test session, never the user's
@@ -32,6 +34,19 @@ class _Robots(dict):
 
 
 _ROBOTS = _Robots()
+
+# the tutorial's example 7 (SEED.md): the PD gains and target of the simulation tests
+KP = np.diag([80.0, 60.0, 50.0, 10.0])
+KD = np.diag([15.0, 10.0, 8.0, 2.0])
+Q_DES = np.array([math.pi / 4, math.pi / 6, 0.05, 0.0])
+
+
+@pytest.fixture(scope="session")
+def pd():
+    """The tutorial's example-7 PD controller."""
+    from scara_sym import control
+
+    return control.PD(KP, KD, Q_DES)
 
 
 @pytest.fixture(scope="session")

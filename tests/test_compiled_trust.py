@@ -148,14 +148,20 @@ def test_bytes_flipped_in_the_middle_are_caught(cache, reference):
     _check_clean(folder, reference)
 
 
-def test_a_library_without_its_checksum_is_never_loaded(cache, reference):
-    # the layout before the fix, `<key>.so` with nothing to check it by, here holding foreign code:
-    # only `<key>-<sha256>.so` names are ever loaded, so it is passed over (silently: an upgrade
-    # leaves such files in every user's cache) and the entry is built anew
+def _without_own_library(cache):
+    """The cache folder with its entry's library removed: (folder, the entry's key, a foreign library)."""
     folder, own, foreign = cache
     key = own.name[:64]
     for p in folder.glob(f"{key}*.so"):
         p.unlink()
+    return folder, key, foreign
+
+
+def test_a_library_without_its_checksum_is_never_loaded(cache, reference):
+    # the layout before the fix, `<key>.so` with nothing to check it by, here holding foreign code:
+    # only `<key>-<sha256>.so` names are ever loaded, so it is passed over (silently: an upgrade
+    # leaves such files in every user's cache) and the entry is built anew
+    folder, key, foreign = _without_own_library(cache)
     legacy = folder / f"{key}.so"
     shutil.copyfile(foreign, legacy)
     _check_clean(folder, reference)
@@ -165,10 +171,7 @@ def test_a_library_without_its_checksum_is_never_loaded(cache, reference):
 
 def test_a_library_reporting_another_key_is_not_trusted(cache, reference):
     # a foreign library under a name whose checksum is its own: the key it was built for gives it away
-    folder, own, foreign = cache
-    key = own.name[:64]
-    for p in folder.glob(f"{key}*.so"):
-        p.unlink()
+    folder, key, foreign = _without_own_library(cache)
     disguised = folder / f"{key}-{_sha256(foreign)}.so"
     shutil.copyfile(foreign, disguised)
     _check(_later_run(folder), reference, disguised, "built for")

@@ -6,7 +6,6 @@ the Python-callable path, input errors, and the simulation benchmark.
 from __future__ import annotations
 
 import importlib.util
-import math
 import warnings
 
 import casadi as ca
@@ -20,21 +19,13 @@ from scara_sym.simulate import JointLimitWarning, LimitEvent, SimResult, Simulat
 
 HAVE_PIN = importlib.util.find_spec("pinocchio") is not None
 
-# the tutorial's example 7 (SEED.md)
-KP = np.diag([80.0, 60.0, 50.0, 10.0])
-KD = np.diag([15.0, 10.0, 8.0, 2.0])
-Q_DES = np.array([math.pi / 4, math.pi / 6, 0.05, 0.0])
+from conftest import KD, KP, Q_DES  # the tutorial's example 7 (SEED.md); fixture pd: its PD law
 M34_G = (0.8 + 0.3) * 9.81  # (m3 + m4) g: the weight joint 3 carries
 
 
 @pytest.fixture(scope="module")
 def robot():
     return scara_sym.load()
-
-
-@pytest.fixture(scope="module")
-def pd():
-    return control.PD(KP, KD, Q_DES)
 
 
 def _quiet(fn, *args, **kwargs):

@@ -21,20 +21,12 @@ from scara_sym import simulate as sim
 from scara_sym.errors import InputError
 from scara_sym.simulate import JointLimitWarning, SimulationError, SimulationWarning, memory_needed, simulate
 
-# the tutorial's example 7
-KP = np.diag([80.0, 60.0, 50.0, 10.0])
-KD = np.diag([15.0, 10.0, 8.0, 2.0])
-Q_DES = np.array([math.pi / 4, math.pi / 6, 0.05, 0.0])
+from conftest import KD, KP, Q_DES  # the tutorial's example 7 (SEED.md); fixture pd: its PD law
 
 
 @pytest.fixture(scope="module")
 def robot():
     return scara_sym.load()
-
-
-@pytest.fixture(scope="module")
-def pd():
-    return control.PD(KP, KD, Q_DES)
 
 
 def _limit(message: str) -> float:

@@ -154,11 +154,15 @@ def test_ik_chooses_the_components_a_small_chain_controls(small, rp_arm):
     assert small[3].ik_numeric(small[3].fk([0.3, 0.9, -0.4]), mask=None).components == ("x", "y", "rz")
 
 
+def _random_poses(r, seed: int, count: int = 40):
+    """count configurations uniform within r's joint limits, and their tool poses."""
+    Q = np.random.default_rng(seed).uniform(r.qlim[:, 0], r.qlim[:, 1], size=(count, r.n))
+    return Q, r.fk(Q)
+
+
 def test_planar2r_ik_of_fk_reaches_the_position(small):
     r = small[2]
-    rng = np.random.default_rng(4)
-    Q = rng.uniform(r.qlim[:, 0], r.qlim[:, 1], size=(40, 2))
-    T = r.fk(Q)
+    Q, T = _random_poses(r, seed=4)
     for k in range(len(Q)):
         q = r.ik(T[k])
         assert np.all(q >= r.qlim[:, 0]) and np.all(q <= r.qlim[:, 1])
@@ -170,9 +174,7 @@ def test_planar2r_ik_of_fk_reaches_the_position(small):
 def test_planar3r_ik_of_fk_matches_the_whole_pose(small):
     """Three joints control x, y and the tool's angle: the whole pose comes back, not only the position."""
     r = small[3]
-    rng = np.random.default_rng(5)
-    Q = rng.uniform(r.qlim[:, 0], r.qlim[:, 1], size=(40, 3))
-    T = r.fk(Q)
+    Q, T = _random_poses(r, seed=5)
     for k in range(len(Q)):
         np.testing.assert_allclose(r.fk(r.ik(T[k])), T[k], atol=1e-9, err_msg=f"pose {k}, q = {Q[k]}")
     back = r.ik(T, q_ref=np.clip(Q + 0.05, r.qlim[:, 0], r.qlim[:, 1]))  # a batch

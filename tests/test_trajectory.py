@@ -129,13 +129,18 @@ def test_lists_are_accepted():
     (dict(q0=["a", "b"], q1=[1, 1], t=[0, 1]), ["'q0'", "numbers"]),
 ])
 def test_errors_name_the_argument_and_value(kwargs, words):
+    _raises_naming(quintic, (), kwargs, words)
+
+
+
+def _raises_naming(fn, args, kwargs, words):
+    """fn(*args, **kwargs) raises an InputError starting with fn's name and holding every word."""
     with pytest.raises(InputError) as info:
-        quintic(**kwargs)
+        fn(*args, **kwargs)
     msg = str(info.value)
-    assert msg.startswith("quintic:")
+    assert msg.startswith(f"{fn.__name__}:")
     for w in words:
         assert w in msg, (w, msg)
-
 
 # -- trapezoidal (LSPB) ---------------------------------------------------------------------------
 
@@ -273,12 +278,7 @@ def test_trapezoidal_time_shift_and_lists():
     (dict(q0=[0, 0], q1=[1, 2], t=[0, 1, 1]), ["'t'", "strictly increasing"]),
 ])
 def test_trapezoidal_errors(kwargs, words):
-    with pytest.raises(InputError) as info:
-        trapezoidal(**kwargs)
-    msg = str(info.value)
-    assert msg.startswith("trapezoidal:")
-    for w in words:
-        assert w in msg, (w, msg)
+    _raises_naming(trapezoidal, (), kwargs, words)
 
 
 # -- via points (mstraj) --------------------------------------------------------------------------
@@ -437,9 +437,4 @@ def test_via_points_tutorial_robot_speed_limits():
     (([[0, 0], [1000, 0]], 1e-6, 1, 0.2), {}, ["1e-06", "samples", "larger dt"]),
 ])
 def test_via_points_errors(args, kwargs, words):
-    with pytest.raises(InputError) as info:
-        via_points(*args, **kwargs)
-    msg = str(info.value)
-    assert msg.startswith("via_points:")
-    for w in words:
-        assert w in msg, (w, msg)
+    _raises_naming(via_points, args, kwargs, words)

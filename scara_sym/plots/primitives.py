@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import checks
 from ..errors import InputError
 
 __all__ = ["new_figure", "save", "check_series", "joint_vectors", "points3", "joint_unit", "STYLES", "LINK_COLOR",
@@ -61,11 +62,7 @@ def check_series(fname: str, t, arrays: dict, n: int) -> tuple[np.ndarray, dict]
                              f"got {arr.shape}")
         out[name] = arr
     for name, arr in {"t": t, **out}.items():
-        bad = np.argwhere(~np.isfinite(arr))
-        if bad.size:
-            idx = tuple(bad[0])
-            raise InputError(f"{fname}: argument '{name}' is not finite at sample {idx[0]}"
-                             + (f", joint {idx[1] + 1}" if len(idx) > 1 else "") + f" (value {float(arr[idx])!r})")
+        checks.first_not_finite(arr, name, fname, row="sample")
     return t, out
 
 
@@ -80,25 +77,11 @@ def joint_vectors(fname: str, name: str, value, n: int) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] != n or arr.shape[0] < 1:
         raise InputError(f"{fname}: argument '{name}' must have shape ({n},) or (N, {n}) for this {n}-joint robot, "
                          f"got {np.shape(value)}")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        k, j = (int(x) for x in bad[0])
-        raise InputError(f"{fname}: argument '{name}' is not finite at sample {k}, joint {j + 1} "
-                         f"(value {float(arr[k, j])!r})")
+    checks.first_not_finite(arr, name, fname, row="sample")
     return arr
 
 
 def points3(fname: str, name: str, value, min_rows: int = 1) -> np.ndarray:
     """Positions as a finite (N, 3) array [m] with N >= min_rows."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument '{name}' must be an (N, 3) array of numbers, got {value!r}") from None
-    if arr.ndim != 2 or arr.shape[1] != 3 or arr.shape[0] < min_rows:
-        raise InputError(f"{fname}: argument '{name}' must be an (N, 3) array of positions [m] with N >= {min_rows}, "
-                         f"got shape {arr.shape}")
-    bad = np.argwhere(~np.isfinite(arr))
-    if bad.size:
-        k, c = (int(x) for x in bad[0])
-        raise InputError(f"{fname}: argument '{name}' is not finite at row {k}, {'xyz'[c]} (value {float(arr[k, c])!r})")
-    return arr
+    return checks.table(value, name, fname, expected=f"an (N, 3) array of positions [m] with N >= {min_rows}",
+                        columns=3, min_rows=min_rows, labels="xyz")
