@@ -41,6 +41,17 @@ KD = np.diag([15.0, 10.0, 8.0, 2.0])
 Q_DES = np.array([math.pi / 4, math.pi / 6, 0.05, 0.0])
 
 
+def quiet(fn, *args, **kwargs):
+    """fn(*args, **kwargs) with simulate's joint-limit warnings silenced."""
+    import warnings
+
+    from scara_sym.simulate import JointLimitWarning
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", JointLimitWarning)
+        return fn(*args, **kwargs)
+
+
 @pytest.fixture(scope="session")
 def pd():
     """The tutorial's example-7 PD controller."""

@@ -5,7 +5,6 @@ perturbed model), saturation, sample-and-hold, encoder quantisation and seeded n
 from __future__ import annotations
 
 import math
-import warnings
 
 import casadi as ca
 import numpy as np
@@ -17,6 +16,8 @@ from scara_sym.errors import InputError
 from scara_sym.simulate import JointLimitWarning, simulate
 from scara_sym.trajectory import quintic
 
+from conftest import quiet
+
 KP = np.array([80.0, 60.0, 50.0, 10.0])
 KD = np.array([15.0, 10.0, 8.0, 2.0])
 Q_DES = np.array([math.pi / 4, math.pi / 6, 0.05, 0.0])
@@ -26,12 +27,6 @@ M34_G = (0.8 + 0.3) * 9.81
 @pytest.fixture(scope="module")
 def robot():
     return scara_sym.load()
-
-
-def _quiet(fn, *args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", JointLimitWarning)
-        return fn(*args, **kwargs)
 
 
 def _quintic_ref(T: float, dt: float, qa, qb):
@@ -121,7 +116,7 @@ def test_saturation_clips_at_the_motor_limits(robot):
 
 def test_a_saturated_run_never_exceeds_the_limits(robot):
     sat = control.Saturated(control.PD(5e3, 100.0, Q_MID), limits=[50, 50, 20, 5])
-    res = _quiet(simulate, robot, sat, np.zeros(4), np.zeros(4), 0.5, 1e-3)
+    res = quiet(simulate, robot, sat, np.zeros(4), np.zeros(4), 0.5, 1e-3)
     assert np.all(np.abs(res.tau) <= [50, 50, 20, 5])
     assert np.any(np.isclose(np.abs(res.tau), [50, 50, 20, 5]).all(axis=1))
 
@@ -133,7 +128,7 @@ def test_pd_with_gravity_compensation_reaches_the_target_with_no_steady_state_er
     res = simulate(robot, control.PDGravity(KP, KD, Q_DES), np.zeros(4), np.zeros(4), 20.0, 0.01, method="rk4")
     assert res.events == []  # q3 rises from 0 instead of sinking
     np.testing.assert_allclose(res.q[-1], Q_DES, atol=1e-7)
-    pd = _quiet(simulate, robot, control.PD(KP, KD, Q_DES), np.zeros(4), np.zeros(4), 20.0, 0.01, method="rk4")
+    pd = quiet(simulate, robot, control.PD(KP, KD, Q_DES), np.zeros(4), np.zeros(4), 20.0, 0.01, method="rk4")
     assert Q_DES[2] - pd.q[-1, 2] == pytest.approx(M34_G / 50.0, abs=1e-6)
 
 
@@ -149,7 +144,7 @@ def test_pid_removes_the_steady_state_error_of_the_pd_law(robot):
 
 def test_pid_integral_limit_bounds_the_state(robot):
     pid = control.PID(KP, 100.0, KD, Q_DES, integral_limit=0.01)
-    res = _quiet(simulate, robot, pid, [0, 0, 0.1, 0], np.zeros(4), 2.0, 0.01)
+    res = quiet(simulate, robot, pid, [0, 0, 0.1, 0], np.zeros(4), 2.0, 0.01)
     assert np.all(np.abs(res.controller_state) <= 0.01 + 1e-15)
     assert np.isclose(np.abs(res.controller_state).max(), 0.01)
 
@@ -184,7 +179,7 @@ def test_computed_torque_on_a_perturbed_model_errs_but_stays_bounded(robot):
 def test_discrete_controller_holds_its_output_between_samples(robot):
     pd = control.PD(KP, KD, Q_DES)
     dt, rate = 1e-3, 100.0  # 10 plant steps per controller sample
-    res = _quiet(simulate, robot, control.Discrete(pd, rate), np.zeros(4), np.zeros(4), 0.5, dt)
+    res = quiet(simulate, robot, control.Discrete(pd, rate), np.zeros(4), np.zeros(4), 0.5, dt)
     blocks = res.tau.reshape(-1)[: 500 * 4].reshape(50, 10, 4)
     assert np.all(blocks == blocks[:, :1, :])  # constant within each period
     assert np.all(np.any(np.diff(blocks[:, 0, :], axis=0) != 0, axis=1))  # and it changes from one to the next
@@ -197,7 +192,7 @@ def test_discrete_controller_holds_its_output_between_samples(robot):
 
 def test_discrete_pid_integrates_at_its_own_period(robot):
     pid = control.PID(KP, 10.0, KD, Q_DES)
-    res = _quiet(simulate, robot, control.Discrete(pid, 50.0), np.zeros(4), np.zeros(4), 0.2, 1e-3)
+    res = quiet(simulate, robot, control.Discrete(pid, 50.0), np.zeros(4), np.zeros(4), 0.2, 1e-3)
     z = res.controller_state[:, :4]  # the PID integral, then the held torque
     k = 20  # one controller period: I advanced once by e dt_c, dt_c = 0.02
     np.testing.assert_allclose(z[1], (Q_DES - res.q[0]) * 0.02)
@@ -222,12 +217,12 @@ def test_sensor_noise_is_reproducible_by_seed(robot):
 
     def run(seed):
         noisy = control.Sensor(pd, counts=2048, q_noise=1e-3, qd_noise=1e-2, seed=seed)
-        return _quiet(simulate, robot, noisy, np.zeros(4), np.zeros(4), 0.5, 1e-3)
+        return quiet(simulate, robot, noisy, np.zeros(4), np.zeros(4), 0.5, 1e-3)
     a, b, c = run(7), run(7), run(8)
     np.testing.assert_array_equal(a.q, b.q)
     np.testing.assert_array_equal(a.tau, b.tau)
     assert np.abs(a.tau - c.tau).max() > 1e-3
-    ideal = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 0.5, 1e-3)
+    ideal = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 0.5, 1e-3)
     # the torque noise is the gains times the measurement noise
     dtau = a.tau[:50] - ((Q_DES - a.q[:50]) * KP - a.qd[:50] * KD)
     assert 0.3 < np.std(dtau[:, 0]) / math.hypot(KP[0] * 1e-3, KD[0] * 1e-2) < 3

@@ -17,21 +17,15 @@ from scara_sym import control
 from scara_sym.errors import InputError, ScaraSymError
 from scara_sym.simulate import JointLimitWarning, LimitEvent, SimResult, SimulationError, closed_loop, simulate
 
-HAVE_PIN = importlib.util.find_spec("pinocchio") is not None
+from conftest import KD, KP, Q_DES, quiet  # the tutorial's example 7 (SEED.md); fixture pd: its PD law
 
-from conftest import KD, KP, Q_DES  # the tutorial's example 7 (SEED.md); fixture pd: its PD law
+HAVE_PIN = importlib.util.find_spec("pinocchio") is not None
 M34_G = (0.8 + 0.3) * 9.81  # (m3 + m4) g: the weight joint 3 carries
 
 
 @pytest.fixture(scope="module")
 def robot():
     return scara_sym.load()
-
-
-def _quiet(fn, *args, **kwargs):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", JointLimitWarning)
-        return fn(*args, **kwargs)
 
 
 def _tutorial_loop_numpy(fd, q0, qd0, dt, steps):
@@ -91,7 +85,7 @@ def test_tutorial_example_7_reports_q3_below_its_lower_limit(robot, pd):
 
 
 def test_pd_without_gravity_compensation_leaves_q3_off_target_by_weight_over_kp(robot, pd):
-    res = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 30.0, 0.01, method="tutorial")
+    res = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 30.0, 0.01, method="tutorial")
     error = Q_DES - res.q[-1]
     assert error[2] == pytest.approx(M34_G / 50.0, abs=1e-8)  # 1.1 * 9.81 / 50 = 0.216 m
     assert error[2] == pytest.approx(0.21582, abs=1e-5)
@@ -103,7 +97,7 @@ def test_pd_without_gravity_compensation_leaves_q3_off_target_by_weight_over_kp(
 # integrators
 
 def test_every_method_gives_n_plus_one_samples_and_they_converge_together(robot, pd):
-    runs = {m: _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.005, method=m, rtol=1e-10, atol=1e-12)
+    runs = {m: quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.005, method=m, rtol=1e-10, atol=1e-12)
             for m in ("tutorial", "euler", "rk4", "cvodes", "idas")}
     for m, res in runs.items():
         assert isinstance(res, SimResult) and res.method == m
@@ -174,7 +168,7 @@ def test_hard_stop_holds_q3_at_its_limit_and_zeroes_the_velocity_into_it(robot, 
     assert ev.stopped and ev.joint == 2 and ev.side == "lower" and ev.sample == 1 and ev.end_sample is None
     assert "stop" in str(ev)
     # the other joints move as without the stop (joint 3's axis is decoupled from them)
-    free = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 2.0, 0.01, method="rk4")
+    free = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 2.0, 0.01, method="rk4")
     np.testing.assert_allclose(res.q[:, [0, 1, 3]], free.q[:, [0, 1, 3]], atol=1e-9)
 
 
@@ -199,7 +193,7 @@ def test_ignore_reports_nothing_and_does_not_warn(robot, pd):
 
 
 def test_a_start_outside_the_limits_is_an_event_at_sample_0_or_refused_with_stops(robot, pd):
-    res = _quiet(simulate, robot, pd, [0, 0, -0.01, 0], np.zeros(4), 0.1, 0.01)
+    res = quiet(simulate, robot, pd, [0, 0, -0.01, 0], np.zeros(4), 0.1, 0.01)
     assert res.events[0].sample == 0 and res.events[0].value == pytest.approx(-0.01)
     with pytest.raises(InputError, match=r"joint 3 \(q3\).*outside its limits"):
         simulate(robot, pd, [0, 0, -0.01, 0], np.zeros(4), 0.1, 0.01, joint_limits="stop")
@@ -212,8 +206,8 @@ def test_python_callable_path_gives_the_casadi_path_s_motion(robot, pd):
     def law(t, q, qd):
         return KP @ (Q_DES - q) - KD @ qd
     for method in ("tutorial", "rk4", "cvodes"):
-        a = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.01, method=method)
-        b = _quiet(simulate, robot, law, np.zeros(4), np.zeros(4), 1.0, 0.01, method=method)
+        a = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.01, method=method)
+        b = quiet(simulate, robot, law, np.zeros(4), np.zeros(4), 1.0, 0.01, method=method)
         assert "python loop" in b.path and "mapaccum" in a.path
         np.testing.assert_allclose(b.q, a.q, atol=1e-12)
         np.testing.assert_allclose(b.tau, a.tau, atol=1e-10)
@@ -223,8 +217,8 @@ def test_python_callable_path_gives_the_casadi_path_s_motion(robot, pd):
 def test_a_casadi_function_is_a_controller(robot, pd):
     t, q, qd = ca.SX.sym("t"), ca.SX.sym("q", 4), ca.SX.sym("qd", 4)
     f = ca.Function("law", [t, q, qd], [ca.mtimes(ca.DM(KP), ca.DM(Q_DES) - q) - ca.mtimes(ca.DM(KD), qd)])
-    a = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.01)
-    b = _quiet(simulate, robot, f, np.zeros(4), np.zeros(4), 1.0, 0.01)
+    a = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 0.01)
+    b = quiet(simulate, robot, f, np.zeros(4), np.zeros(4), 1.0, 0.01)
     np.testing.assert_allclose(b.q, a.q, atol=1e-14)
     # a time-varying law sees t
     g = ca.Function("push", [t, q, qd], [ca.vertcat(ca.sin(t), 0, 0, 0)])
@@ -246,13 +240,13 @@ def test_compiled_loop_gives_the_interpreted_motion(robot, pd):
         compiled.find_compiler()
     except compiled.CompileError as e:
         pytest.skip(f"no C compiler: {e}")
-    a = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 1e-3, method="rk4")
-    b = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 1e-3, method="rk4", compiled=True)
+    a = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 1e-3, method="rk4")
+    b = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 1.0, 1e-3, method="rk4", compiled=True)
     assert "compiled" in b.path
     np.testing.assert_allclose(b.q, a.q, rtol=0, atol=1e-13)
     with pytest.raises(compiled.CompileError, match="cannot be compiled"):
         simulate(robot, pd, np.zeros(4), np.zeros(4), 0.1, 0.01, method="cvodes", compiled=True)
-    res = _quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 0.1, 0.01, method="cvodes", compiled="auto")
+    res = quiet(simulate, robot, pd, np.zeros(4), np.zeros(4), 0.1, 0.01, method="cvodes", compiled="auto")
     assert "interpreted" in res.path
 
 
@@ -282,7 +276,7 @@ def test_a_diverging_simulation_raises_and_names_the_sample(robot):
     from scara_sym.simulate import SimulationWarning
 
     with pytest.warns(SimulationWarning, match="stab"), pytest.raises(SimulationError, match=r"diverged.*sample \d+"):
-        _quiet(simulate, robot, stiff, np.zeros(4), np.zeros(4), 5.0, 0.01, method="euler")
+        quiet(simulate, robot, stiff, np.zeros(4), np.zeros(4), 5.0, 0.01, method="euler")
 
 
 def test_a_bad_python_controller_is_reported_with_its_sample(robot):
@@ -377,7 +371,7 @@ def test_loops_are_memoised_by_structure_and_give_a_fresh_build_s_samples(robot,
 
     monkeypatch.setattr(sim, "LoopFunctions", Counted)
     for s in (0.5, 0.8, 1.7):
-        res = _quiet(simulate, robot, control.PD(KP * s, KD, Q_DES), np.zeros(4), np.zeros(4), 0.37, dt)
+        res = quiet(simulate, robot, control.PD(KP * s, KD, Q_DES), np.zeros(4), np.zeros(4), 0.37, dt)
         assert res.controller.startswith("PD(Kp=diag(")
     assert len(built) == 1
 
