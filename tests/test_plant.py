@@ -22,10 +22,11 @@ def prrr(robots):
 
 
 def _imports(path: Path) -> set[str]:
-    """The scara_sym modules a file imports (relative imports resolved against scara_sym)."""
+    """The scara_sym modules a file imports (relative imports by their first name: scara_sym's, or a
+    subpackage's own modules, never called "robot")."""
     out = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
+        if isinstance(node, ast.ImportFrom) and node.level >= 1:  # a subpackage: its siblings or scara_sym
             if node.module:
                 out.add(node.module.split(".")[0])
             else:
@@ -37,10 +38,11 @@ def _imports(path: Path) -> set[str]:
 
 def test_plant_sits_below_the_tasks():
     assert _imports(ROOT / "scara_sym" / "plant.py") <= {"errors"}
-    for task in ("sizing.py", "simulate.py", "control.py"):
+    for task in ("sizing.py", "simulate.py"):
         assert "robot" not in _imports(ROOT / "scara_sym" / task), task
-    for path in (ROOT / "scara_sym" / "optimize").glob("*.py"):
-        assert "robot" not in _imports(path), path.name
+    for package in ("optimize", "control"):
+        for path in (ROOT / "scara_sym" / package).glob("*.py"):
+            assert "robot" not in _imports(path), path.name
 
 
 def test_motor_params_and_coulomb(prrr, robots):
