@@ -585,20 +585,43 @@ def _events(robot, t, q, v, stopped: bool) -> list[LimitEvent]:
             if not (-lowest[j] if sign < 0 else highest[j]) > 0:
                 continue
             vj = vt[j]
-            outside = sign * vj > 0
-            edges = np.diff(outside.astype(np.int8), prepend=0, append=0)
-            starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
-            for s, e in zip(starts, ends):
-                depth = sign * vj[s:e]
-                p = s + int(np.argmax(depth))
+            outside = (vj < 0) if sign < 0 else (vj > 0)
+            # the excursions [s, e): where `outside` switches on and off (diff of the 0/1 bytes)
+            edges = np.diff(outside.view(np.int8))
+            starts, ends = np.flatnonzero(edges == 1) + 1, np.flatnonzero(edges == -1) + 1
+            if outside[0]:
+                starts = np.concatenate([[0], starts])
+            if outside[-1]:
+                ends = np.concatenate([ends, [len(vj)]])
+            for s, e in zip(starts.tolist(), ends.tolist()):
+                p = s + int(np.argmin(vj[s:e]) if sign < 0 else np.argmax(vj[s:e]))  # the deepest sample
                 events.append(LimitEvent(
                     joint=j, name=jt.name, side=side, limit=float(limit), sample=int(s), time=float(t[s]),
-                    value=float(limit + vj[s]), excess=float(depth.max()), peak_sample=int(p),
+                    value=float(limit + vj[s]), excess=float(sign * vj[p]), peak_sample=int(p),
                     peak_time=float(t[p]), peak_value=float(limit + vj[p]),
                     end_sample=None if e >= len(t) else int(e), end_time=None if e >= len(t) else float(t[e]),
                     unit=unit, stopped=stopped))
     events.sort(key=lambda ev: (ev.sample, ev.joint))
     return events
+
+
+#: how long [s] the default memory budget (half the physical memory, or 90 % of what is available)
+#: is reused: reading the memory available (/proc/meminfo) costs 0.05-1 ms, as much as a short run
+#: itself, and a gain sweep calls simulate thousands of times a second
+BUDGET_TTL = 1.0
+_BUDGET: list = [-math.inf, None]  # (when it was read, the budget)
+
+
+def _memory_budget(max_memory) -> tuple[float, str]:
+    """guards.memory_budget, the default one read at most every BUDGET_TTL seconds."""
+    if max_memory is not None:
+        return memory_budget(max_memory)
+    now = time.monotonic()
+    when, budget = _BUDGET
+    if budget is None or not 0 <= now - when < BUDGET_TTL:
+        budget = memory_budget(None)
+        _BUDGET[:] = [now, budget]
+    return budget
 
 
 def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str = "rk4", rtol: float = 1e-8,
@@ -620,7 +643,8 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     approximation in the plant (see plant_dynamics), for "cvodes" / "idas" on robots with Tc.
 
     max_memory: the most [bytes] the run may hold (memory_needed estimates it before anything is
-    allocated); None: half the physical memory, or 90 % of the memory available now if less.
+    allocated); None: half the physical memory, or 90 % of the memory available now if less (read
+    at most once every BUDGET_TTL = 1 s).
 
     Returns a SimResult. Raises InputError for bad arguments and for a run whose samples would need
     more than max_memory (before allocating them). Warns (SimulationWarning) when a fixed-step
@@ -655,7 +679,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     ctrl = control.as_controller(controller)
     # the memory the run needs, before anything of its size is allocated (the controller's input
     # rows included: when the run is long enough for them to matter, a two-sample build tells their width)
-    budget = memory_budget(max_memory)
+    budget = _memory_budget(max_memory)
     if ctrl is None:
         check_memory(N, n, 0, 0, t_final, dt, budget)
     stability = None
