@@ -33,7 +33,8 @@ a deterministic compiler such as gcc or clang). Nothing else in the cache folder
 (the compiler probe `probe-*.so` is only built, to show the compiler works).
 
 A Function is compiled on its first call (0.1-0.15 s each, 1.3 s for all eleven of the default
-robot, measured with gcc 12 on a 2-CPU x86-64 VM; nothing is printed; the logger
+robot, and 0.5 s once for the native call path, measured with gcc 12 on a 2-CPU x86-64 VM;
+nothing is printed; the logger
 "scara_sym.compiled" says what was built at level INFO). In "auto" mode a missing or broken
 compiler, or a failed build, falls back to the interpreter with one warning (CompilerWarning)
 saying why; in "compiled" mode it raises CompileError.
