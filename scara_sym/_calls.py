@@ -35,6 +35,7 @@ entries of f's outputs, so no output is transposed in numpy.
 from __future__ import annotations
 
 import math
+import weakref
 from functools import partial
 
 import casadi as ca
@@ -112,6 +113,18 @@ def _check_finite_inputs(fname: str, names, arrays) -> None:
         idx = np.argwhere(~np.isfinite(arr))[0]
         where = f"sample {idx[0]}, element {idx[1]}" if arr.ndim == 2 else f"element {idx[0]}"
         raise InputError(f"{fname}: argument '{name}' is not finite at {where} (value {float(arr[tuple(idx)])})")
+
+
+def _fallback(ref):
+    """The native call's fallback: the Python call of the FastFunction `ref` refers to. Weakly: the
+    native call (a C object the garbage collector cannot look into) must not keep its FastFunction
+    alive, or a Robot and its FastFunctions would never be freed."""
+    def fallback(*args):
+        ff = ref()
+        if ff is None:
+            raise InputError("this call's FastFunction no longer exists")
+        return ff._python(*args)
+    return fallback
 
 
 # -------------------------------------------------------------------------------------------------
@@ -340,7 +353,7 @@ class FastFunction:
         single = engine.single
         address, mem = engine.entry
         return make(address, mem, self.in_sizes, self.shapes,
-                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), self._python)
+                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)))
 
     def _first_call(self, *args):
         self._materialise()

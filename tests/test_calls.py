@@ -549,3 +549,21 @@ def test_ik_of_one_pose_through_its_compiled_function(native):
     far[0, 3] = 5.0
     with pytest.raises(scara_sym.UnreachableError, match="exceeds r_max"):
         native.ik(far)
+
+
+def test_a_robot_and_its_native_calls_are_freed(native):
+    """The native call refers to its FastFunction weakly: a Robot made and dropped (with_params in a
+    sweep) is garbage, not kept alive by the C objects."""
+    import gc
+    import weakref
+
+    other = native.with_params(m_4=native.params[native.param_names.index("m_4")] + 0.5)
+    q = np.array([0.3, -0.7, 0.12, 1.1])
+    other.inverse_dynamics(q, q, q)
+    other.ik(other.fk(q))
+    assert other._fast["inverse_dynamics"].native is not None
+    refs = [weakref.ref(other), weakref.ref(other._fast["inverse_dynamics"]),
+            weakref.ref(other.closed_form_ik._pose_ik)]
+    del other
+    gc.collect()
+    assert [r() for r in refs] == [None, None, None]
