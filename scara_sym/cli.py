@@ -9,6 +9,7 @@
     scara-sym bench-sim [ARGS...]       the closed-loop simulation benchmark (scara_sym.bench_sim)
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
     scara-sym notebooks [ARGS...]       regenerate the notebooks' stored outputs (scara_sym.notebooks)
+    scara-sym study STUDY.toml -o DIR   a design study (scara_sym.study); --workers N, --scheduler ADDR, --resume
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
 "scara-sym: error: <message>" on stderr with exit status 2, without a traceback.
@@ -113,6 +114,12 @@ def cmd_demo(args) -> int:
     return 0
 
 
+def cmd_study(args) -> int:
+    from .study.command import run_command
+
+    return run_command(args)
+
+
 #: commands whose arguments all go to another module's main(argv)
 PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks"}
 
@@ -174,6 +181,23 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(7), the workspace (8); print the figures and write the plots.")
     p.add_argument("-o", "--out", metavar="DIR", default="demo_out", help="folder for the plots (default: ./demo_out)")
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("study", help="run a design study (motors, gears, parameters, payloads) and its Pareto fronts",
+                       description="Evaluate every design of a study file (docs/study.md) in chunks, serially or on "
+                                   "Dask distributed (the 'study' extra), writing each finished chunk to RESULTS_DIR; "
+                                   "an interrupted study continues with --resume. Prints the feasible designs and each "
+                                   "Pareto front, written as CSV and PNG beside results.csv.")
+    p.add_argument("study", metavar="STUDY.toml", help="the study file")
+    p.add_argument("-o", "--out", required=True, metavar="RESULTS_DIR",
+                   help="the results folder: new, empty, or one this study wrote (with --resume)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, metavar="N", help="a local Dask cluster of N worker processes")
+    where.add_argument("--scheduler", metavar="ADDR", help="the address of a running Dask scheduler")
+    p.add_argument("--resume", action="store_true", help="continue a study this folder holds part of")
+    p.add_argument("--chunk", type=int, metavar="C", help="designs per chunk (default: the study file's)")
+    p.add_argument("--max-chunks", type=int, metavar="K", help="stop after K chunks (continue with --resume)")
+    p.add_argument("--no-plot", dest="plot", action="store_false", help="no PNG of the Pareto fronts")
+    p.set_defaults(func=cmd_study)
 
     sub.add_parser("bench", add_help=False, help="time the generated Functions (arguments go to the benchmark; "
                                                  "`scara-sym bench --help` for its options)")

@@ -31,6 +31,7 @@ the generated Functions yet: a variable that names one is refused with the reaso
 """
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import hashlib
 import math
@@ -409,10 +410,10 @@ def _motors(rd: _Reader, doc: dict) -> tuple:
             max_speed=rd.number(t, "max_speed", where, positive=True),
             rated_torque=rd.number(t, "rated_torque", where, default=math.inf, positive=True, allow_inf=True),
             B=rd.number(t, "B", where, nonnegative=True) if "B" in t else None, Tc=Tc, attributes=tuple(attrs)))
-    for m in out:
-        if m.rated_torque > m.peak_torque:
-            raise rd.fail(f"motor ({m.name}).rated_torque", f"{m.rated_torque:g} N m exceeds its peak_torque "
-                                                            f"{m.peak_torque:g} N m")
+    for i, m in enumerate(out):
+        if math.isfinite(m.rated_torque) and m.rated_torque > m.peak_torque:
+            raise rd.fail(f"motor[{i}] ({m.name}).rated_torque", f"{m.rated_torque:g} N m exceeds its peak_torque "
+                                                                 f"{m.peak_torque:g} N m")
     return tuple(out)
 
 
@@ -541,17 +542,18 @@ def _task(rd: _Reader, t: dict, i: int, spec: RobotSpec, seen: set) -> Task:
     return Task(name, kind, tuple(o.items()))
 
 
-def _columns_for_pareto(rd: _Reader, doc: dict, tasks: tuple, attributes: tuple) -> tuple:
+def _columns_for_pareto(rd: _Reader, doc: dict, study: Study) -> tuple:
     if "pareto" not in doc:
         return ()
+    from .designs import DesignSpace
+    from .evaluate import output_columns
+
     v = doc["pareto"]
     items = [v] if isinstance(v, dict) else v
     if not isinstance(items, list) or not all(isinstance(p, dict) for p in items):
         raise rd.fail("pareto", "expected [pareto] (x = column, y = column) or [[pareto]] tables")
-    known = {"cycle_time", *(f"motors_{a}" for a in attributes), "motors_Jm", "motors_peak_torque"}
-    for t in tasks:
-        if t.type == "cycle":
-            known.add(f"{t.name}.cycle_time")
+    known = [c for c, kind in (*DesignSpace(study).input_columns(), *output_columns(study))
+             if kind == "float" and c != "seconds"]
     out = []
     for i, p in enumerate(items):
         where = "pareto" if isinstance(v, dict) else f"pareto[{i}]"
@@ -559,7 +561,10 @@ def _columns_for_pareto(rd: _Reader, doc: dict, tasks: tuple, attributes: tuple)
         pair = (rd.string(p, "x", where), rd.string(p, "y", where))
         for k, col in zip("xy", pair):
             if col not in known:
-                raise rd.fail(f"{where}.{k}", f"no column {col!r} to minimise; the choices are {', '.join(sorted(known))}")
+                close = difflib.get_close_matches(col, known, n=1)
+                hint = f" (did you mean {close[0]!r}?)" if close else ""
+                raise rd.fail(f"{where}.{k}", f"no column {col!r} to minimise{hint}; the numeric columns are "
+                                              f"{', '.join(known)}")
         out.append(pair)
     return tuple(out)
 
@@ -596,10 +601,10 @@ def parse_study(text: str | bytes, source: str = "<string>", base: str | Path | 
         raise rd.fail("motor", f"the catalogue's {', '.join(map(repr, unused))} is chosen by no [[joint]] (motors = "
                                f"[...]): remove it or offer it on a joint")
     attributes = tuple(sorted({a for m in motors for a, _ in m.attributes}))
-    for m in motors:
+    for i, m in enumerate(motors):
         missing = [a for a in attributes if a not in dict(m.attributes)]
         if missing:
-            raise rd.fail(f"motor ({m.name})", f"missing the attribute{'s' if len(missing) > 1 else ''} "
+            raise rd.fail(f"motor[{i}] ({m.name})", f"missing the attribute{'s' if len(missing) > 1 else ''} "
                                                f"{', '.join(missing)} the other motors have (totals need it on every one)")
     tasks_in = rd.tables(doc, "task")
     if not tasks_in:
@@ -616,9 +621,9 @@ def parse_study(text: str | bytes, source: str = "<string>", base: str | Path | 
     study = Study(name=name, source=source, text_sha256=hashlib.sha256(raw).hexdigest(), robot=robot,
                   robot_spec=spec, robot_text=robot_text, variables=variables, sampling=sampling, motors=motors,
                   choices=choices, tasks=tasks, payload_com=com, payload_inertia=inertia, chunk=chunk,
-                  pareto=_columns_for_pareto(rd, doc, tasks, attributes),
                   description=rd.string(st, "description", "study", default=""), attributes=attributes,
                   text=raw)
+    study = dataclasses.replace(study, pareto=_columns_for_pareto(rd, doc, study))
     from .designs import count_designs
 
     total = count_designs(study)

@@ -1,0 +1,54 @@
+"""`scara-sym study STUDY.toml -o RESULTS_DIR [--workers N | --scheduler ADDR] [--resume]`: run the
+study, then print what came out (designs, feasible ones, why the others failed, each Pareto
+front) and write each front as CSV and PNG beside the table."""
+from __future__ import annotations
+
+import collections
+import csv
+from pathlib import Path
+
+from .reader import read_study
+from .runner import run
+
+__all__ = ["run_command"]
+
+
+def run_command(args, out=print) -> int:
+    """The command's work; args: study, out, workers, scheduler, resume, chunk, max_chunks, plot."""
+    study = read_study(args.study)
+    res = run(study, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume, chunk=args.chunk,
+              max_chunks=args.max_chunks)
+    folder = Path(args.out)
+    out(f"study {study.name}: {len(res)} of {res.total} designs in {folder}, {res.n_feasible} feasible")
+    if not res.complete:
+        out(f"  {res.total - len(res)} designs still to do: run again with --resume")
+        return 0
+    # why the others failed, by the first two parts of their reason ("cycle: over a limit", ...)
+    why = collections.Counter(":".join(r["reason"].split(":")[:2]) for r in res.rows if not r["feasible"])
+    for reason, k in why.most_common(5):
+        out(f"  {k:6d} x {reason}")
+    out(f"  table: {folder / 'results.csv'}")
+    for x, y in study.pareto:
+        front = res.front(x, y)
+        name = f"pareto_{x}_{y}".replace(".", "_")
+        cols = [c for c, _ in res.columns]
+        with open(folder / f"{name}.csv", "w", encoding="utf-8", newline="") as fh:
+            w = csv.writer(fh, lineterminator="\n")
+            w.writerow(cols)
+            for r in front:
+                w.writerow([repr(r[c]) if isinstance(r[c], float) else r[c] for c in cols])
+        out(f"Pareto front of {x} and {y} ({len(front)} designs; {folder / (name + '.csv')}):")
+        names = [c for c, _ in res.columns]
+        inputs = [c for c in names[2:names.index("status")] if not c.startswith("motors_")][:8]
+        for r in front[:20]:
+            what = ", ".join(f"{c} = {r[c]:g}" if isinstance(r[c], float) else f"{c} = {r[c]}" for c in inputs
+                             if c in r and c not in (x, y))
+            out(f"  #{r['index']}: {x} = {r[x]:.6g}, {y} = {r[y]:.6g}; {what}")
+        if args.plot:
+            from ..plots.study import plot_pareto
+
+            try:
+                out(f"  plot: {plot_pareto(res, x, y, folder / (name + '.png'))}")
+            except Exception as e:  # noqa: BLE001 - the table is written; a picture that cannot be drawn is said
+                out(f"  no plot: {e}")
+    return 0
