@@ -16,7 +16,8 @@ from __future__ import annotations
 from .designs import DesignSpace, count_designs, design_id, sample_unit
 from .evaluate import Context, context, evaluate_chunk, evaluate_design, output_columns
 from .pareto import front_rows, pareto_front
-from .reader import GEOMETRY, Study, StudyError, StudyFileError, parse_study, read_study
+from .errors import StudyError, StudyFileError
+from .reader import GEOMETRY, Study, parse_study, read_study
 from .runner import StudyResults, columns_of, read_results, run
 
 __all__ = ["Study", "StudyError", "StudyFileError", "read_study", "parse_study", "GEOMETRY", "DesignSpace",

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import collections
 import csv
+import re
 from pathlib import Path
 
 from .reader import read_study
@@ -23,8 +24,9 @@ def run_command(args, out=print) -> int:
     if not res.complete:
         out(f"  {res.total - len(res)} designs still to do: run again with --resume")
         return 0
-    # why the others failed, by the first two parts of their reason ("cycle: over a limit", ...)
-    why = collections.Counter(":".join(r["reason"].split(":")[:2]) for r in res.rows if not r["feasible"])
+    # why the others failed, by the first parts of their reason, figures left out ("cycle: over a limit: rms q2")
+    why = collections.Counter(re.sub(r" *[-+\d.e]+ ?%$", "", ":".join(r["reason"].split(":")[:3]))
+                              for r in res.rows if not r["feasible"])
     for reason, k in why.most_common(5):
         out(f"  {k:6d} x {reason}")
     out(f"  table: {folder / 'results.csv'}")

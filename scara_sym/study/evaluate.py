@@ -194,7 +194,7 @@ def context(study) -> Context:
 
 
 def _study_error(study, where: str, msg: str):
-    from .reader import StudyFileError
+    from .errors import StudyFileError
 
     return StudyFileError(f"{study.source}: {where}: {msg}")
 

@@ -40,8 +40,9 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import RobotFileError, ScaraSymError
+from ..errors import RobotFileError
 from ..spec import PARAM_RULES, RobotSpec, parse_robot
+from .errors import StudyError, StudyFileError
 
 __all__ = ["StudyError", "StudyFileError", "Study", "Variable", "Sampling", "CatalogueMotor", "JointChoice", "Task",
            "read_study", "parse_study", "TASK_TYPES", "SAMPLING_METHODS", "MOTOR_FIELDS"]
@@ -60,12 +61,6 @@ GEOMETRY = ("link lengths and offsets (the D-H a, d, theta, alpha) and the joint
 _GEOMETRY_NAMES = re.compile(r"^(a|d|alpha|theta|offset|qlim|stroke|qlim_lo|qlim_hi|lower|upper)(_?\d+)?$")
 
 
-class StudyError(ScaraSymError):
-    """A study that cannot run: a results folder that holds something else, chunks that failed."""
-
-
-class StudyFileError(StudyError, ValueError):
-    """A study file that cannot be read or breaks a rule: names the file, the field and the value."""
 
 
 @dataclass(frozen=True)

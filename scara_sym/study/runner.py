@@ -35,7 +35,8 @@ from pathlib import Path
 
 from .designs import DesignSpace
 from .evaluate import context, evaluate_chunk, output_columns
-from .reader import Study, StudyError, read_study
+from .errors import StudyError
+from .reader import Study, read_study
 
 __all__ = ["run", "StudyResults", "read_results", "columns_of", "CHUNKS", "WRITTEN_BY"]
 
