@@ -331,6 +331,15 @@ def test_the_command_line(study200, tmp_path, capsys):
     assert "study sizing200: 200 of 200 designs" in text and "Pareto front of move.rms_util_q1 and motors_price" in text
     assert (out / "pareto_move_rms_util_q1_motors_price.png").stat().st_size > 10_000
     assert (out / "pareto_move_rms_util_q1_motors_price.csv").is_file()
+    # the best design of each criterion as a robot file: it reads back as that design's spec
+    from scara_sym.spec import read_robot
+    from scara_sym.study.evaluate import design_spec
+
+    best = read_robot(out / "best_motors_price.toml")
+    index = int(best.name.rsplit("_", 1)[1])
+    spec, _ = design_spec(study200, index)
+    assert best.params() == spec.params() and best.joints[0].motor == spec.joints[0].motor
+    assert [j.qlim for j in best.joints] == [j.qlim for j in spec.joints] and best.tool == spec.tool
     assert main(["study", study200.source, "-o", str(out)]) == 2
     assert "error: " in capsys.readouterr().err
     bad = tmp_path / "bad.toml"

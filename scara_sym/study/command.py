@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import collections
 import csv
+import math
 import re
 from pathlib import Path
 
@@ -46,6 +47,10 @@ def run_command(args, out=print) -> int:
             what = ", ".join(f"{c} = {r[c]:g}" if isinstance(r[c], float) else f"{c} = {r[c]}" for c in inputs
                              if c in r and c not in (x, y))
             out(f"  #{r['index']}: {x} = {r[x]:.6g}, {y} = {r[y]:.6g}; {what}")
+        for col in (x, y):  # the best design of each criterion on the front, as a robot file ready to derive
+            if front:
+                best = min(front, key=lambda r: (r[col], r["index"]))
+                out(f"  best {col}: #{best['index']}, {write_best(study, best['index'], col, folder)}")
         if args.plot:
             from ..plots.study import plot_pareto
 
@@ -54,3 +59,20 @@ def run_command(args, out=print) -> int:
             except Exception as e:  # noqa: BLE001 - the table is written; a picture that cannot be drawn is said
                 out(f"  no plot: {e}")
     return 0
+
+
+def write_best(study, index: int, column: str, folder: Path) -> Path:
+    """best_<column>.toml in `folder`: design `index` as a robot file (scara_sym.study.robot_file)."""
+    from .evaluate import design_spec
+    from .robot_file import robot_file_text
+
+    spec, rated = design_spec(study, index)
+    name = f"{study.robot_spec.name}_{study.name}_{index}"
+    note = (f"design {index} of the study {study.name!r} ({study.source}), the best {column} on its Pareto front; "
+            f"written by `scara-sym study`.\nDerive it with: scara-sym derive {name}.toml")
+    if any(math.isfinite(r) for r in rated):
+        note += "\nrated torques [N m] per joint (the robot file has no field for them): " + ", ".join(
+            f"{r:g}" for r in rated)
+    path = folder / f"best_{column.replace('.', '_')}.toml"
+    path.write_text(robot_file_text(spec, name, note), encoding="utf-8")
+    return path

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..errors import ScaraSymError
 
-__all__ = ["Context", "DesignRobot", "context", "evaluate_design", "evaluate_chunk", "output_columns", "UTIL_TOL"]
+__all__ = ["Context", "DesignRobot", "context", "evaluate_design", "evaluate_chunk", "output_columns", "design_spec", "UTIL_TOL"]
 
 #: utilisation above 1 + UTIL_TOL counts as over the limit (IPOPT keeps the limits to its tolerance)
 UTIL_TOL = 1e-6
@@ -258,9 +258,12 @@ def _sized(ctx: Context, view: DesignRobot, rated, t, q, qd, qdd, tau, out: dict
         rms_m = np.sqrt((rms_m ** 2 * T + dwell * np.sum((rest / rep.G) ** 2, axis=0)) / (T + len(rest) * dwell))
     with np.errstate(divide="ignore", invalid="ignore"):
         rms = np.where(np.isfinite(rated), rms_m / rated, np.nan)
+    # a limit the robot file does not give is no utilisation (nan), not 0 %
+    torque = np.where(np.isfinite(rep.torque_limit), rep.torque_utilisation, np.nan)
+    speed = np.where(np.isfinite(rep.speed_limit), rep.speed_utilisation, np.nan)
     worst = (-1.0, "")
     for j, name in enumerate(ctx.names):
-        for kind, u in (("torque", rep.torque_utilisation[j]), ("speed", rep.speed_utilisation[j]), ("rms", rms[j])):
+        for kind, u in (("torque", torque[j]), ("speed", speed[j]), ("rms", rms[j])):
             out[f"{task.name}.{kind}_util_{name}"] = float(u)
             if np.isfinite(u) and u > worst[0]:
                 worst = (float(u), f"{kind} {name}")
@@ -330,7 +333,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                 ok, label = _sized(ctx, view, rated, t, q, qd, qdd, tau, out, task, hold)
                 reason = "" if ok else f"over a limit: {label}"
                 for j, name in enumerate(ctx.names):
-                    u = max(out[f"{col}.torque_util_{name}"], out[f"{col}.speed_util_{name}"])
+                    u = np.nanmax([out[f"{col}.torque_util_{name}"], out[f"{col}.speed_util_{name}"], -math.inf])
                     peak[j] = max(peak[j], u)
                     r = out[f"{col}.rms_util_{name}"]
                     if np.isfinite(r):
@@ -374,3 +377,11 @@ def evaluate_chunk(study, start: int, end: int, evaluate=None) -> list:
         inputs = ctx.space[i]
         rows.append({"index": i, "design": design_id(inputs), **inputs, **defaults, **fn(ctx, i, inputs)})
     return rows
+
+
+def design_spec(study, index: int):
+    """Design `index`'s RobotSpec (its parameters, catalogue motors and gears) and its rated torques
+    (n,) (inf: not given); RobotFileError when it breaks a rule."""
+    ctx = context(study)
+    inputs = ctx.space[index]
+    return ctx.spec(ctx.params(inputs), inputs, index)
