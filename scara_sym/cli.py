@@ -10,6 +10,7 @@
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
     scara-sym notebooks [ARGS...]       regenerate the notebooks' stored outputs (scara_sym.notebooks)
     scara-sym study STUDY.toml -o DIR   a design study (scara_sym.study); --workers N, --scheduler ADDR, --resume
+    scara-sym bench-study [ARGS...]     designs per second of a study, serially and on Dask (scara_sym.study.bench)
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
 "scara-sym: error: <message>" on stderr with exit status 2, without a traceback.
@@ -121,7 +122,8 @@ def cmd_study(args) -> int:
 
 
 #: commands whose arguments all go to another module's main(argv)
-PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks"}
+PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
+                "bench-study": "study.bench"}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
@@ -205,6 +207,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                      "their outputs (`scara-sym notebooks --help`)")
     sub.add_parser("bench-opt", add_help=False, help="solve times of minimum-time trajectory optimisation for N = 50, "
                                                      "100, 200 (`scara-sym bench-opt --help`)")
+    sub.add_parser("bench-study", add_help=False, help="designs per second of a study, serially and on 1 and 2 local "
+                                                       "Dask workers (`scara-sym bench-study --help`)")
     sub.add_parser("bench-sim", add_help=False, help="time 5 s of closed-loop PD at 1 ms against a Pinocchio loop "
                                                      "(`scara-sym bench-sim --help` for its options)")
     return parser
