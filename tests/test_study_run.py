@@ -369,3 +369,31 @@ def test_bench_study_serial_figures():
     assert figures["serial"]["designs_per_second"] > 0 and 0 < figures["design_seconds"] < figures["serial"]["seconds"]
     assert figures["row_bytes"] > 100 and figures["columns"] > 20
     assert lines[0].startswith("bench-study: 96 designs") and any("serial:" in x for x in lines)
+
+
+def test_the_serial_path_needs_no_dask(tmp_path):
+    """A serial study in a fresh interpreter where importing dask fails."""
+    import subprocess
+    import sys
+
+    path = tmp_path / "s.toml"
+    path.write_text(STUDY200.replace('values = [0.3, 0.6]', 'values = [0.3]').replace("size = 5", "size = 1"))
+    code = ("import sys\n"
+            "class Block:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name.split('.')[0] in ('dask', 'distributed'):\n"
+            "            raise ImportError('blocked: ' + name)\n"
+            "sys.meta_path.insert(0, Block())\n"
+            "from scara_sym.study import run\n"
+            f"res = run({str(path)!r}, {str(tmp_path / 'out')!r}, progress=False)\n"
+            "assert res.complete and len(res) == 20, res\n"
+            "assert not any(m.split('.')[0] in ('dask', 'distributed') for m in sys.modules)\n"
+            "from scara_sym.study import StudyError\n"
+            "try:\n"
+            f"    run({str(path)!r}, {str(tmp_path / 'out2')!r}, workers=2, progress=False)\n"
+            "except StudyError as e:\n"
+            "    assert 'pip install' in str(e) and \"scara-sym[study]\" in str(e), e\n"
+            "else:\n"
+            "    raise AssertionError('no error without dask')\n"
+            f"assert not __import__('os').path.exists({str(tmp_path / 'out2')!r})\n")
+    subprocess.run([sys.executable, "-c", code], check=True, cwd=tmp_path, timeout=120)

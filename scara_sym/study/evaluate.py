@@ -276,15 +276,13 @@ def _sized(ctx: Context, view: DesignRobot, rated, t, q, qd, qdd, tau, out: dict
 def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
     """The outputs of design `index` (inputs: DesignSpace(study)[index]) as a dict of
     output_columns(study); every failure becomes the row's status and reason."""
-    from ..errors import RobotFileError
-
     t_start = time.perf_counter()
     st = ctx.study
     out: dict = {"status": "ok", "feasible": True, "reason": "", "limiting": "", "cycle_time": math.nan}
     try:
         p = ctx.params(inputs)
         spec, rated = ctx.spec(p, inputs, index)
-    except RobotFileError as e:
+    except ScaraSymError as e:  # the robot file's rules (RobotFileError), a payload with_payload refuses
         out.update(status="invalid", feasible=False, reason=_one_line(e))
         out["seconds"] = time.perf_counter() - t_start
         return out

@@ -289,15 +289,20 @@ class _Progress:
 
 # -- running --------------------------------------------------------------------------------------
 
+def _need_dask() -> None:
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise StudyError("a distributed study needs Dask: pip install 'scara-sym[study]' (dask[distributed]); "
+                         "without --workers/--scheduler the study runs serially with nothing more installed") from None
+
+
 def _client(workers, scheduler, client):
     """(client, owned): the Dask client to use; owned: made here, closed after the run."""
     if client is not None:
         return client, False
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError:
-        raise StudyError("a distributed study needs Dask: pip install 'scara-sym[study]' (dask[distributed]); "
-                         "without --workers/--scheduler the study runs serially with nothing more installed") from None
+    from dask.distributed import Client, LocalCluster
+
     if scheduler is not None:
         return Client(scheduler), True
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None)
@@ -331,6 +336,9 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
         raise StudyError("run: give at most one of workers, scheduler and client")
     if workers is not None and (not isinstance(workers, int) or workers < 1):
         raise StudyError(f"run: workers must be a whole number >= 1, got {workers!r}")
+    serial = workers is None and scheduler is None and client is None
+    if not serial:
+        _need_dask()  # before anything is written
     ctx = context(study)  # the tasks' fixed parts: a bad task fails here, before any file is written
     space = ctx.space
     folder = _Folder(Path(out_dir), study, space, size, resume)
@@ -342,7 +350,7 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
                     report=progress if callable(progress) else None,
                     stream=io.StringIO() if progress is False else None)
     failed = []
-    if workers is None and scheduler is None and client is None:
+    if serial:
         for k, a, b in todo:
             folder.write(k, evaluate_chunk(study, a, b, evaluate))
             bar.add(b - a)
