@@ -259,8 +259,9 @@ N = [3, 8, 3]
     cyc = pick_and_place_cycle(robot, N=(3, 8, 3), limits=lim, verbose=False, max_iter=300)
     assert r["cycle.cycle_time"] == pytest.approx(cyc.cycle_time, rel=1e-6)
     assert r["cycle_time"] == r["cycle.cycle_time"]
-    assert r["feasible"] and r["limiting"].startswith("cycle: torque")
-    assert r["cycle.torque_util_q1"] <= 1 + 1e-6
+    assert r["feasible"] and r["limiting"].startswith(("cycle: torque", "cycle: speed"))  # a limit held at 100 %
+    assert r["cycle.torque_util_q1"] <= 1 + 1e-6 and r["cycle.speed_util_q1"] <= 1 + 1e-6
+    assert float(r["limiting"].split()[-2]) == pytest.approx(100.0, abs=0.1)
 
 
 def test_a_design_that_breaks_a_rule_is_a_row(tmp_path):

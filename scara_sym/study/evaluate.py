@@ -158,8 +158,9 @@ class Context:
             k = len(p) - 3 - 15  # the last link's block: m, r, I come first
             block = tuple(p[k:k + 10])
             key = (block, mass)
-            if key not in self._payload:
-                merged = self.robot.with_params(params=p).with_payload(mass, st.payload_com, st.payload_inertia)
+            if key not in self._payload:  # one Robot build when the last link is the file's, two otherwise
+                carrier = self.robot if block == tuple(self.robot.params[k:k + 10]) else self.robot.with_params(params=p)
+                merged = carrier.with_payload(mass, st.payload_com, st.payload_inertia)
                 self._payload[key] = np.array(merged.params[k:k + 10])
             p[k:k + 10] = self._payload[key]
         return p
@@ -245,7 +246,8 @@ class _NoCycle(Exception):
 
 
 def _sized(ctx: Context, view: DesignRobot, rated, t, q, qd, qdd, tau, out: dict, task, hold=None) -> tuple:
-    """Size the motors along one motion; fill the task's utilisation columns; (feasible, limiting).
+    """Size the motors along one motion; fill the task's utilisation columns; (feasible, limiting,
+    its utilisation).
     hold: (tau_rest (k, n), dwell [s]): k rests of `dwell` each after the motion, holding tau_rest,
     counted in the RMS: rms^2 = (rms_motion^2 T + dwell sum_k (tau_rest_k / G)^2) / (T + k dwell)."""
     from ..sizing import size_motors
@@ -269,8 +271,7 @@ def _sized(ctx: Context, view: DesignRobot, rated, t, q, qd, qdd, tau, out: dict
                 worst = (float(u), f"{kind} {name}")
     label = f"{worst[1]} {100 * worst[0]:.1f} %" if worst[1] else ""
     out[f"{task.name}.limiting"] = label
-    ok = worst[0] <= 1 + UTIL_TOL
-    return ok, label
+    return worst[0] <= 1 + UTIL_TOL, label, worst[0]
 
 
 def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
@@ -328,7 +329,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                     if dwell > 0:  # at rest at A and at B for `dwell` each, holding the static torque
                         Q = np.array([cyc.q_points["A"], cyc.q_points["B"]])
                         hold = (np.asarray(robot.inverse_dynamics(Q, np.zeros_like(Q), np.zeros_like(Q))), dwell)
-                ok, label = _sized(ctx, view, rated, t, q, qd, qdd, tau, out, task, hold)
+                ok, label, used = _sized(ctx, view, rated, t, q, qd, qdd, tau, out, task, hold)
                 reason = "" if ok else f"over a limit: {label}"
                 for j, name in enumerate(ctx.names):
                     u = np.nanmax([out[f"{col}.torque_util_{name}"], out[f"{col}.speed_util_{name}"], -math.inf])
@@ -336,11 +337,8 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                     r = out[f"{col}.rms_util_{name}"]
                     if np.isfinite(r):
                         rms_peak[j] = max(rms_peak[j], r)
-                for kind in ("torque", "speed", "rms"):
-                    for name in ctx.names:
-                        u = out[f"{col}.{kind}_util_{name}"]
-                        if np.isfinite(u) and u > worst[0]:
-                            worst = (u, f"{col}: {kind} {name} {100 * u:.1f} %")
+                if used > worst[0]:
+                    worst = (used, f"{col}: {label}")
         except (ScaraSymError, _NoCycle) as e:
             ok, reason = False, _one_line(e)
         except Exception as e:  # noqa: BLE001 - a design never stops the study: its row says what happened
