@@ -5,8 +5,9 @@
 A sizing study of N designs (the tutorial's SCARA, motors and gears on q1 and q2, payloads and
 a sampled mass of link 2, one joint motion and one work area: about 5 ms of work per design) is run
 serially, then on LocalClusters of 1 and 2 worker processes (their start timed apart), each into a
-fresh results folder. Printed per run: designs per second and the scaling efficiency against one
-worker (rate_k / (k rate_1)); then the per-design cost (the rows' own evaluation time against
+fresh results folder. Printed per run: designs per second, the scaling efficiency against one
+worker (rate_k / (k rate_1)) and the share of the workers' time spent in the designs' own
+evaluation (the rest: scheduling, transfer, writing, and on a shared machine other work); then the per-design cost (the rows' own evaluation time against
 the run's wall time per design: the rest is chunking, writing, scheduling), Dask's overhead per
 task (the same designs in chunks of 1 and of C: the difference over the difference of task
 counts), the size of a row in the CSV, and with --cycles K the cost of K minimum-time cycle
@@ -153,14 +154,18 @@ def bench_study(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                 start = time.perf_counter() - t0
                 try:
                     client.run(_warm, st)  # each worker's context, outside the timing
-                    wall, _ = _timed_run(st, tmp / f"dask{k}", client=client)
+                    wall, dres = _timed_run(st, tmp / f"dask{k}", client=client)
                     rate = n / wall
                     rate1 = rate if k == 1 else rate1
                     eff = rate / (k * rate1) if rate1 else float("nan")
+                    # the workers' time in the designs' own evaluation: what is left of k x wall went to
+                    # scheduling, transfer, writing and waiting (on a shared machine: to other work)
+                    busy = sum(r["seconds"] for r in dres.rows) / (k * wall)
                     figures[f"workers_{k}"] = {"seconds": wall, "designs_per_second": rate, "efficiency": eff,
-                                               "cluster_start_seconds": start}
+                                               "busy": busy, "cluster_start_seconds": start}
                     out(f"  {k} worker{'s' if k > 1 else ' '}:  {rate:9.1f} designs/s  ({wall:.2f} s; efficiency "
-                        f"{eff:.2f} per worker against 1 worker; cluster start {start:.1f} s)")
+                        f"{eff:.2f} per worker against 1 worker; workers busy with designs {100 * busy:.0f} % of "
+                        f"the time; cluster start {start:.1f} s)")
                     if k == max(workers):
                         few = min(n, 200)
                         small = _study(tmp, few, 1)
