@@ -1,5 +1,5 @@
 # %% [markdown]
-# # 12. A design study
+# # 13. A design study
 #
 # Notebook 7 sized the tutorial's motors for one move. The real question is which motors and
 # gear ratios to buy: a design study tries every combination from a catalogue, on the tasks the
@@ -13,7 +13,7 @@
 # and rated (RMS) torque, and reach a tray. `scara-sym study FILE -o DIR` does the same from the
 # command line, on a Dask cluster with `--workers N` (docs/study.md).
 #
-# *Regenerate with `python -m scara_sym.notebooks 12`.*
+# *Regenerate with `python -m scara_sym.notebooks 13`.*
 
 # %%
 import tempfile
@@ -25,7 +25,7 @@ from IPython.display import Image, display
 from scara_sym.plots.study import plot_pareto
 from scara_sym.study import DesignSpace, parse_study, read_results, run
 
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb12_")  # removed when the kernel exits
+scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb13_")  # removed when the kernel exits
 work = Path(scratch.name)
 
 # %% [markdown]
@@ -38,7 +38,7 @@ work = Path(scratch.name)
 # %%
 text = '''
 [study]
-name = "nb12"
+name = "nb13"
 robot = "scara_tutorial"
 chunk = 25
 
@@ -103,7 +103,7 @@ spacing = 0.01
 x = "motors_price"
 y = "move.rms_util_q1"
 '''
-study = parse_study(text, source=str(work / "nb12.toml"))
+study = parse_study(text, source=str(work / "nb13.toml"))
 space = DesignSpace(study)
 print(f"{len(space)} designs; design 50 is {space[50]}")
 
