@@ -68,6 +68,49 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
+def ik_on_one_branch(robot: RobotLike, poses, q_start=None, who: str = "cartesian_line", t=None):
+    """The closed-form IK of every pose (N, 4) [x, y, z, yaw] on ONE elbow branch: the one nearest
+    q_start at the first pose (or the first), followed to the nearest solution on that branch at each
+    next pose. Returns (q (N, n), branch). UnreachableError (with .sample) at the first pose out of
+    reach, or where the branch becomes unavailable; `who` and the times t (N,) (None: none) name it."""
+    poses = np.asarray(poses, dtype=float)
+    N = len(poses)
+    at = (lambda k: f" (t = {t[k]:.3f} s" if t is not None else " (")
+    results, _ = robot.closed_form_ik.solve(poses)
+    for k, res in enumerate(results):
+        if isinstance(res, ScaraSymError):
+            x, y, z, yaw = poses[k]
+            err = UnreachableError(f"{who}: the line leaves the workspace at sample {k} of {N}{at(k)}"
+                                   f"{', ' if t is not None else ''}tool at ({x:.4f}, {y:.4f}, {z:.4f}) m, yaw "
+                                   f"{math.degrees(yaw):.2f} deg): " + "; ".join(getattr(res, "reasons", (str(res),))))
+            err.sample = k
+            raise err
+    # one branch for the whole path: the one nearest q_start at the first sample (or the first)
+    first = results[0]
+    if q_start is None:
+        pick = 0
+    else:
+        pick = int(np.argmin(np.linalg.norm(first.q - q_start, axis=1)))
+    branch = first.branch[pick]
+    q = np.empty((N, robot.n))
+    q[0] = first.q[pick]
+    for k in range(1, N):
+        res = results[k]
+        ok = [i for i, b in enumerate(res.branch) if b == branch or b == "elbow 0" or branch == "elbow 0"]
+        if not ok:
+            why = "; ".join(res.rejected) or "no solution on this branch"
+            where = f" (t = {t[k]:.3f} s)" if t is not None else ""
+            err = UnreachableError(f"{who}: sample {k} of {N}{where}: the {branch} branch is not available ({why}); "
+                                   f"the other branch would flip the elbow mid-path")
+            err.sample = k
+            raise err
+        i = min(ok, key=lambda i: float(np.linalg.norm(res.q[i] - q[k - 1])))
+        if branch == "elbow 0" and res.branch[i] != "elbow 0":
+            branch = res.branch[i]
+        q[k] = res.q[i]
+    return q, branch
+
+
 def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_start=None,
                    check_speed: bool = True) -> CartesianPath:
     """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t.
@@ -96,35 +139,7 @@ def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_
     vel[:, :3] = ds[:, None] * (p1[:3] - p0[:3])
     vel[:, 3] = ds * dyaw
 
-    results, _ = robot.closed_form_ik.solve(poses)
-    for k, res in enumerate(results):
-        if isinstance(res, ScaraSymError):
-            x, y, z, yaw = poses[k]
-            err = UnreachableError(f"cartesian_line: the line leaves the workspace at sample {k} of {len(t)} "
-                                   f"(t = {t[k]:.3f} s, tool at ({x:.4f}, {y:.4f}, {z:.4f}) m, yaw {math.degrees(yaw):.2f} deg): "
-                                   + "; ".join(getattr(res, "reasons", (str(res),))))
-            err.sample = k
-            raise err
-    # one branch for the whole path: the one nearest q_start at the first sample (or the first)
-    first = results[0]
-    if q_start is None:
-        pick = 0
-    else:
-        pick = int(np.argmin(np.linalg.norm(first.q - q_start, axis=1)))
-    branch = first.branch[pick]
-    q = np.empty((len(t), robot.n))
-    q[0] = first.q[pick]
-    for k in range(1, len(t)):
-        res = results[k]
-        ok = [i for i, b in enumerate(res.branch) if b == branch or b == "elbow 0" or branch == "elbow 0"]
-        if not ok:
-            why = "; ".join(res.rejected) or "no solution on this branch"
-            raise UnreachableError(f"cartesian_line: sample {k} of {len(t)} (t = {t[k]:.3f} s): the {branch} branch "
-                                   f"is not available ({why}); the other branch would flip the elbow mid-path")
-        i = min(ok, key=lambda i: float(np.linalg.norm(res.q[i] - q[k - 1])))
-        if branch == "elbow 0" and res.branch[i] != "elbow 0":
-            branch = res.branch[i]
-        q[k] = res.q[i]
+    q, branch = ik_on_one_branch(robot, poses, q_start, fname, t)
     # joint velocities from the task velocity: [vx, vy, vz, wz] = J_task qd
     J = robot.jacobian(q)
     Jt = J[:, [0, 1, 2, 5], :]

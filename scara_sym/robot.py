@@ -314,6 +314,13 @@ class Robot:
 
         return optimal_trajectory(self, q0, q1, objective=objective, T=T, N=N, **options)
 
+    def time_optimal_path(self, path, limits=None, grid=None, **options):
+        """The fastest timing of a given path under the speed, acceleration, jerk, torque and tool limits
+        (scara_sym.optimize.time_optimal_path): a TimeOptimalPath."""
+        from .optimize import time_optimal_path
+
+        return time_optimal_path(self, path, limits=limits, grid=grid, **options)
+
     # -- inverse kinematics -----------------------------------------------------------------------
     @property
     def has_closed_form_ik(self) -> bool:

@@ -97,6 +97,8 @@ The package, one module per job (each reads only those above it):
     checks         checks before the solve, violations and re-simulation after, the diagnosis
     optimal        optimal_trajectory
     cycle          pick_and_place_cycle
+    path_timing    time_optimal_path: minimum time along a given path (TOPP; its own docstring), with
+                   path_timing_paths (the paths) and path_timing_solve (reachability, the NLP)
     (plot_optimal is drawn by scara_sym.plots.optimal and forwarded from here on first use)
 """
 from __future__ import annotations
@@ -104,13 +106,16 @@ from __future__ import annotations
 from .cycle import TUTORIAL_PLACE, PickAndPlaceCycle, pick_and_place_cycle
 from .objectives import OBJECTIVES
 from .optimal import optimal_trajectory
+from .path_timing import PathInfeasibleError, PathLimits, TimeOptimalPath, time_optimal_path
+from .path_timing_paths import CallablePath, CartesianCurve, JointSpline, blended_polyline, corner_path
 from .problem import METHODS, KeepOut, Limits, TrajectoryOptimizationError, Via
 from .results import OptimalTrajectory, Resimulation, Violation
 from .warmstart import feasible_duration
 
 __all__ = ["optimal_trajectory", "pick_and_place_cycle", "plot_optimal", "OptimalTrajectory", "PickAndPlaceCycle",
            "Limits", "Via", "KeepOut", "Violation", "Resimulation", "TrajectoryOptimizationError", "OBJECTIVES",
-           "METHODS", "TUTORIAL_PLACE", "feasible_duration"]
+           "METHODS", "TUTORIAL_PLACE", "feasible_duration", "time_optimal_path", "TimeOptimalPath", "PathLimits",
+           "PathInfeasibleError", "JointSpline", "CallablePath", "CartesianCurve", "corner_path", "blended_polyline"]
 
 
 def __getattr__(name: str):
