@@ -36,6 +36,7 @@ class CartesianPath:
     qdd: np.ndarray
     branch: str
     position_error: np.ndarray
+    timing: object = None  # the TimeOptimalPath of duration="min" (None otherwise)
 
     @property
     def positions(self) -> np.ndarray:
@@ -111,14 +112,26 @@ def ik_on_one_branch(robot: RobotLike, poses, q_start=None, who: str = "cartesia
     return q, branch
 
 
-def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_start=None,
-                   check_speed: bool = True) -> CartesianPath:
+def cartesian_line(robot: RobotLike, start, end, t=None, scaling: str = "quintic", q_start=None,
+                   check_speed: bool = True, duration=None, limits=None, grid=None) -> CartesianPath:
     """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t.
 
     t: (N,) strictly increasing times [s], N >= 2; scaling: "quintic" or "trapezoidal"; q_start:
     (n,) the configuration whose elbow branch the path keeps (None: the first); check_speed:
-    LimitError when a joint needs more than its motor's speed. Returns a CartesianPath."""
+    LimitError when a joint needs more than its motor's speed. Returns a CartesianPath.
+
+    duration="min": the fastest timing of the same line within the limits instead of a time scaling
+    (robot.time_optimal_path, at rest at both ends; `limits` and `grid` go to it); t is then the
+    number of samples (default 101), spread evenly over the minimum duration, and `timing` holds the
+    TimeOptimalPath."""
     fname = "cartesian_line"
+    if duration is not None:
+        if duration != "min":
+            raise InputError(f"{fname}: duration must be None (the times t set it) or 'min' (the fastest timing "
+                             f"within the limits), got {duration!r}")
+        return _min_time_line(robot, start, end, t, q_start, limits, grid)
+    if t is None:
+        raise InputError(f"{fname}: give the times t (or duration='min' for the fastest timing)")
     t = time_vector(t, fname)
     if q_start is not None:
         q_start = state_vector(q_start, robot.n, "q_start", fname)
@@ -163,3 +176,27 @@ def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_
                              f"{first_k}; stretch the duration by at least {over.max():.2f}x")
     err = np.linalg.norm(robot.fk(q)[:, :3, 3] - poses[:, :3], axis=1)
     return CartesianPath(t=t, poses=poses, q=q, qd=qd, qdd=qdd, branch=branch, position_error=err)
+
+
+def _min_time_line(robot, start, end, samples, q_start, limits, grid) -> CartesianPath:
+    """cartesian_line(..., duration="min"): the line timed by robot.time_optimal_path, sampled evenly in time."""
+    fname = "cartesian_line"
+    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
+    ends = []
+    for name, pose in (("start", start), ("end", end)):
+        X, _tilt, batch = poses_to_xyzyaw(pose, tool_down)
+        if batch:
+            raise InputError(f"{fname}: {name} must be one pose, got a batch of {len(X)}")
+        ends.append(X[0])
+    N = 101 if samples is None else samples
+    if np.ndim(N) != 0 or int(N) != N or N < 2:
+        raise InputError(f"{fname}: with duration='min', t is the number of samples (>= 2), got {samples!r}")
+    if q_start is not None:
+        q_start = state_vector(q_start, robot.n, "q_start", fname)
+    res = robot.time_optimal_path(np.array(ends), limits=limits, grid=grid, cartesian=True, q_ref=q_start)
+    t = np.linspace(0.0, res.duration, int(N))
+    s, _sd, q, qd, qdd = res.sample(t)
+    poses = res.path.poses(s)[0]
+    err = np.linalg.norm(robot.fk(q)[:, :3, 3] - poses[:, :3], axis=1)
+    return CartesianPath(t=t, poses=poses, q=q, qd=qd, qdd=qdd, branch=res.path.branch, position_error=err,
+                         timing=res)

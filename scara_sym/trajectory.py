@@ -163,6 +163,7 @@ class ViaPointTrajectory:
     blend_limited: np.ndarray
     t_acc: np.ndarray
     dt: float
+    timing: object = None  # the TimeOptimalPath of duration="min" (None otherwise)
 
     @property
     def via_offset(self) -> np.ndarray:
@@ -181,7 +182,8 @@ def _ceil_steps(x: np.ndarray, step: float) -> np.ndarray:
     return np.ceil(np.asarray(x) / step * (1 - 1e-12)).astype(np.int64)
 
 
-def via_points(vias, dt, qd_max, t_acc, q0=None) -> ViaPointTrajectory:
+def via_points(vias, dt, qd_max, t_acc, q0=None, duration=None, robot=None, limits=None,
+               grid=None) -> ViaPointTrajectory:
     """Multi-segment joint trajectory through via points with per-joint speed limits and parabolic
     blends, sampled every dt, like MATLAB's mstraj(vias, qd_max, [], q0, dt, t_acc).
 
@@ -207,8 +209,18 @@ def via_points(vias, dt, qd_max, t_acc, q0=None) -> ViaPointTrajectory:
     m/s] (inf: no limit); t_acc: blend duration [s] > 0, one number or (m+1,) one per point
     (start, vias, end); q0: (n,) start, or None.
     Returns a ViaPointTrajectory (t, q, qd, qdd, via_times, segment durations, ...).
+
+    duration="min" (with `robot`): the same geometric path (the curve the blended motion traces)
+    in the fastest timing the robot's limits allow (robot.time_optimal_path with `limits` and
+    `grid`), sampled every dt (the last step shorter); via_times are when it passes the blend
+    centres, segment_velocity the mean velocity between them, `timing` the TimeOptimalPath.
     """
     fname = "via_points"
+    if duration is not None and duration != "min":
+        raise InputError(f"{fname}: duration must be None (the speed limits set it) or 'min' (the fastest timing "
+                         f"of the same path within a robot's limits), got {duration!r}")
+    if duration == "min" and robot is None:
+        raise InputError(f"{fname}: duration='min' needs the robot whose limits time the path (robot=...)")
     try:
         P = np.asarray(vias, dtype=float)
     except (TypeError, ValueError):
@@ -264,9 +276,26 @@ def via_points(vias, dt, qd_max, t_acc, q0=None) -> ViaPointTrajectory:
     qdd = ddR @ dv
     q[0], q[-1] = P[0], P[-1]
     qd[0], qd[-1] = 0.0, 0.0
-    return ViaPointTrajectory(t=idx * dt, q=q, qd=qd, qdd=qdd, points=P, via_times=centre * dt,
+    traj = ViaPointTrajectory(t=idx * dt, q=q, qd=qd, qdd=qdd, points=P, via_times=centre * dt,
                               segment_durations=T, segment_velocity=vel, slowest_joint=slowest,
                               blend_limited=kT > k_speed, t_acc=ta, dt=dt)
+    return traj if duration is None else _min_time(traj, robot, limits, grid)
+
+
+def _min_time(traj: ViaPointTrajectory, robot, limits, grid) -> ViaPointTrajectory:
+    """via_points(..., duration="min"): the traced path timed by robot.time_optimal_path, sampled every dt."""
+    res = robot.time_optimal_path(traj, limits=limits, grid=grid)
+    dt = traj.dt
+    t = np.arange(0.0, res.duration, dt)
+    t = np.append(t[t < res.duration - 1e-9 * dt], res.duration)
+    s, _sd, q, qd, qdd = res.sample(t)
+    # the blend centres: when the path parameter (the original motion's time) passes via_times
+    via_t = np.interp(traj.via_times, res.s, res.t)
+    seg = np.diff(via_t)
+    vel = np.diff(traj.points, axis=0) / np.where(seg > 0, seg, np.inf)[:, None]
+    return ViaPointTrajectory(t=t, q=q, qd=qd, qdd=qdd, points=traj.points, via_times=via_t, segment_durations=seg,
+                              segment_velocity=vel, slowest_joint=traj.slowest_joint,
+                              blend_limited=traj.blend_limited, t_acc=traj.t_acc, dt=dt, timing=res)
 
 
 # The Cartesian straight line lives with the IK it needs; it is a trajectory generator like the others.

@@ -51,6 +51,8 @@ class PickAndPlaceCycle:
     across: float
     yaw: float
     overshoot: float = 0.0
+    path: str = "free"  # "fixed": timed along a fixed path (blend radius `blend` [m]), see path_timing_cycle
+    blend: float = 0.0
 
     @property
     def success(self) -> bool:
@@ -108,7 +110,9 @@ class PickAndPlaceCycle:
         names = ("up", "across", "down")
         legs = ", ".join(f"{nm} {x * 1000:.1f} ms" for nm, x in zip(names * 2, self.leg_times))
         pa, pb = self.points["A"], self.points["B"]
-        level = ("level across leg" if self.overshoot == 0 else
+        solver = getattr(self.outbound, "solver", "IPOPT")
+        level = (f"fixed path, corners blended with {self.blend * 1000:g} mm arcs" if self.path == "fixed" else
+                 "level across leg" if self.overshoot == 0 else
                  f"across leg up to {self.overshoot * 1000:g} mm higher" if math.isfinite(self.overshoot) else
                  "across leg free to rise")
         return (f"pick-and-place cycle (up {self.up * 1000:g} mm, across {self.across * 1000:g} mm, down, and back; "
@@ -116,7 +120,7 @@ class PickAndPlaceCycle:
                 f"{self.cycle_time:.4f} s\n"
                 f"  A = ({pa[0]:.4f}, {pa[1]:.4f}, {pa[2]:.4f}) m, B = ({pb[0]:.4f}, {pb[1]:.4f}, {pb[2]:.4f}) m\n"
                 f"  outbound {self.outbound.duration:.4f} s, back {self.back.duration:.4f} s: {legs}\n"
-                f"  IPOPT: {self.outbound.status} ({self.outbound.iterations} it., {self.outbound.solve_time:.2f} s), "
+                f"  {solver}: {self.outbound.status} ({self.outbound.iterations} it., {self.outbound.solve_time:.2f} s), "
                 f"{self.back.status} ({self.back.iterations} it., {self.back.solve_time:.2f} s); re-simulation max "
                 f"|q_sim - q_opt| = {self.max_deviation:.2g}")
 
@@ -148,7 +152,8 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
                          verbose: bool = True,
                          method: str = "shooting", substeps: int | None = None, regularization: float = 1e-4,
                          coulomb_eps: float | None = None, resim_tol: float = 1e-3, max_iter: int = 3000,
-                         tol: float = 1e-8, ipopt_options=None, raise_on_failure: bool = True) -> PickAndPlaceCycle:
+                         tol: float = 1e-8, ipopt_options=None, raise_on_failure: bool = True, path: str = "free",
+                         blend: float = 0.01, grid=None) -> PickAndPlaceCycle:
     """The standard SCARA ("Adept") cycle in minimum time: up 25 mm, across 305 mm, down 25 mm, and back.
 
     place (x, y, z) [m]: the middle of the across leg at the height of the pick and place points
@@ -173,8 +178,15 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
     configurations at A, B and the tops come from the closed-form IK on the branch nearest q_ref
     (default the first solution at A; B on the branch nearest A's); an unreachable point raises
     UnreachableError naming it. Returns a PickAndPlaceCycle (cycle_time = both halves).
+
+    path="fixed": the same cycle along a FIXED path instead, timed by time_optimal_path: the lines
+    A -> A_top -> B_top -> B with each corner rounded by an arc of radius `blend` [m] (so the tool
+    does not stop there), at rest at A and B; `grid` grid points per half (path_timing_cycle).
     """
     fname = "pick_and_place_cycle"
+    if path not in ("free", "fixed"):
+        raise InputError(f"{fname}: path must be 'free' (the optimiser chooses it) or 'fixed' (lines with blended "
+                         f"corners, timed along it), got {path!r}")
     n = robot.n
     try:
         place = tuple(float(v) for v in place)
@@ -231,6 +243,12 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
         qp[name] = ok[0] if r_ is None else min(ok, key=lambda s: float(np.linalg.norm(s - r_)))
     for name in ("A", "B"):
         check_rest(robot, lim, qp[name], labels[name], idf, fname)
+    if path == "fixed":
+        from .path_timing_cycle import fixed_path_cycle
+
+        return fixed_path_cycle(robot, pts, qp, lim, blend, grid, verbose, resim_tol,
+                                dict(place=place, direction=tuple(d), up=float(up), across=float(across),
+                                     yaw=float(yaw)))
     moving = np.zeros(n, dtype=bool)
     for a, b in (("A", "A_top"), ("A_top", "B_top"), ("B_top", "B")):
         moving |= qp[a] != qp[b]

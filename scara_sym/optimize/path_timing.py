@@ -11,7 +11,8 @@ The path (`path`):
   * an object with vectorised q(s), dq(s), ddq(s) (each (K,) -> (K, n)) and its range `s_range`
     (or toppra's `path_interval`): your own spline or another library's; optional `breaks`;
   * the output of cartesian_line (its straight line, exactly: the closed-form IK along it) or of
-    via_points (the curve its samples trace: a spline by chord length);
+    via_points (the curve it traces, exactly: piecewise quadratic in its own time, which is then
+    the path parameter);
   * a list of 4x4 poses, or (x, y, z, yaw) rows with cartesian=True: straight lines between them,
     closed-form IK on one elbow branch, the tool at rest at every corner.
 
@@ -236,8 +237,9 @@ def _grid(path, grid, fname):
         if abs(g[0] - s0) > 1e-12 * max(1, abs(s0)) or abs(g[-1] - s1) > 1e-12 * max(1, abs(s1)):
             raise InputError(f"{fname}: the grid must run over the path's range [{s0:g}, {s1:g}], got "
                              f"[{g[0]:g}, {g[-1]:g}]")
-    if breaks.size:
-        g = np.union1d(g, breaks)
+    joins = np.asarray(getattr(path, "joins", ()), dtype=float)
+    if breaks.size or joins.size:
+        g = np.union1d(g, np.concatenate([breaks, joins[(joins > s0) & (joins < s1)]]))
         g = g[np.concatenate([[True], np.diff(g) > 1e-12 * max(1.0, s1 - s0)])]
     stops = [int(np.argmin(np.abs(g - b))) for b in breaks]
     return g, stops
@@ -361,6 +363,10 @@ def time_optimal_path(robot, path, limits=None, grid=None, s=None, method: str =
                          "in sd^2)" if R.has_viscous else "jerk limits") + "; use method='nlp' (or 'auto'), or a "
                          "robot without it (robot.with_params(B_1=0, ...))")
     x0, x1 = float(sd_start) ** 2, float(sd_end) ** 2
+    # where the path's tangent is zero (a motion's samples that start or end at rest) the robot is at
+    # rest whatever sd is: the speed there is left free
+    x0 = None if not np.any(dq[0]) else x0
+    x1 = None if not np.any(dq[-1]) else x1
     Rlin = R
     if R.has_viscous:  # the reachability warm start: without the viscous term
         Rlin = _without_viscous(R)

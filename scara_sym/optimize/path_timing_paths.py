@@ -7,7 +7,8 @@
 
 Every path evaluates a whole grid in one call: `evaluate(s) -> (q, dq, ddq)`, each (K, n). `s_range`
 is (s0, s1); `breaks` (sorted s values strictly inside) are the points where the path is only
-continuous (a corner: dq/ds jumps), where any motion along it must stop. At a break, evaluate
+continuous (a corner: dq/ds jumps), where any motion along it must stop; `joins` (optional) the
+points where d2q/ds2 jumps (the grid includes both). At a break, evaluate
 gives the derivatives of the segment that starts there (the motion leaves the corner along it).
 
 A Cartesian curve is exact: q(s) from the closed-form IK on one elbow branch, dq = J^-1 p'(s) and
@@ -28,8 +29,8 @@ from ..checks import state_vector
 from ..errors import InputError, LimitError, ScaraSymError
 from ..ik import poses_to_xyzyaw
 
-__all__ = ["JointSpline", "CallablePath", "CartesianCurve", "Line", "Arc", "as_path", "corner_path",
-           "blended_polyline", "YAW_LENGTH"]
+__all__ = ["JointSpline", "CallablePath", "CartesianCurve", "PiecewiseQuadratic", "Line", "Arc", "as_path",
+           "corner_path", "blended_polyline", "chord_spline", "YAW_LENGTH"]
 
 #: metres of path length one radian of tool yaw counts as, when a Cartesian path's parameter is its length
 YAW_LENGTH = 0.1
@@ -216,6 +217,7 @@ class CartesianCurve:
             if np.linalg.norm(t0 - t1) > corner_tol:
                 breaks.append(float(self.knots[k]))
         self.breaks = tuple(breaks)
+        self.joins = tuple(float(v) for v in self.knots[1:-1] if float(v) not in breaks)  # d2q/ds2 jumps there
         self.q_ref = None if q_ref is None else state_vector(q_ref, robot.n, "q_ref", who)
         self.branch = None
         self.n = robot.n
@@ -327,7 +329,7 @@ def as_path(robot, path, s=None, q_ref=None, fname=None, cartesian: bool = False
         P = np.asarray(path.poses, dtype=float)
         return CartesianCurve(robot, [Line(tuple(P[0]), tuple(P[-1]))], path.q[0], who)
     if hasattr(path, "points") and hasattr(path, "via_times") and hasattr(path, "q"):  # a ViaPointTrajectory
-        return chord_spline(path.q, who)
+        return PiecewiseQuadratic(path.t, path.q, path.qd, path.qdd)
     if cartesian or (np.ndim(path) == 3 and np.shape(path)[1:] == (4, 4)):
         return corner_path(robot, list(path), q_ref, who)
     arr = np.asarray(path, dtype=float) if not isinstance(path, (str, bytes)) else None
@@ -338,6 +340,28 @@ def as_path(robot, path, s=None, q_ref=None, fname=None, cartesian: bool = False
     if arr.shape[1] != robot.n:
         raise InputError(f"{who}: the path has {arr.shape[1]} columns but {robot.name} has {robot.n} joints")
     return JointSpline(arr, s, who)
+
+
+class PiecewiseQuadratic:
+    """The path a sampled motion traces, with its own time as the path parameter: on each sample
+    interval [t_k, t_k+1) q(s) = q_k + qd_k (s - t_k) + qdd_k (s - t_k)^2 / 2, exact for a motion
+    whose acceleration is constant between samples (via_points: every blend starts and ends on a
+    sample). dq/ds is 0 where the motion rests (its ends): the speed there is left free."""
+
+    def __init__(self, t, q, qd, qdd):
+        self.t, self.qs, self.qds, self.qdds = (np.asarray(a, dtype=float) for a in (t, q, qd, qdd))
+        self.s_range = (float(self.t[0]), float(self.t[-1]))
+        self.breaks = ()
+        change = np.flatnonzero(np.any(np.diff(self.qdds, axis=0) != 0, axis=1)) + 1
+        self.joins = tuple(self.t[change])  # where the acceleration changes (the blends' ends)
+        self.n = self.qs.shape[1]
+
+    def evaluate(self, s):
+        s = np.asarray(s, dtype=float)
+        k = np.clip(np.searchsorted(self.t, s, side="right") - 1, 0, len(self.t) - 2)
+        h = (s - self.t[k])[:, None]
+        a = self.qdds[k]
+        return self.qs[k] + self.qds[k] * h + a * h ** 2 / 2, self.qds[k] + a * h, a.copy()
 
 
 def chord_spline(Q, fname=None) -> JointSpline:

@@ -278,9 +278,10 @@ class Infeasible(Exception):
         self.index, self.reason = index, reason
 
 
-def reachability(s, R: Rows, x_start: float, x_end: float, stops, discretization: str):
+def reachability(s, R: Rows, x_start, x_end, stops, discretization: str):
     """x (K,) and u (K-1,) of the time-optimal discretised profile, and the diagnostics: admissible
-    (lo, hi) and controllable (L, U) per point (K,). Raises Infeasible."""
+    (lo, hi) and controllable (L, U) per point (K,). x_start, x_end: sd^2 at the ends (None: free).
+    Raises Infeasible."""
     A, B, D, C, LO, HI = R.arrays()
     K = len(s)
     ds = np.diff(s)
@@ -314,7 +315,7 @@ def reachability(s, R: Rows, x_start: float, x_end: float, stops, discretization
     ub, ua = 1 + two * jQ, two * jP          # absent upper lines: alpha = +inf
     lb = np.where(lb == 0, 1e-300, lb)       # beta = 0: the condition r >= 0 alone, which 1e-300 keeps exactly
     ub = np.where(ub == 0, 1e-300, ub)
-    L_end, U_end = max(adm_lo[-1], x_end), min(adm_hi[-1], x_end)
+    L_end, U_end = (adm_lo[-1], adm_hi[-1]) if x_end is None else (max(adm_lo[-1], x_end), min(adm_hi[-1], x_end))
     if U_end < L_end - tol:
         raise Infeasible(K - 1, "end")
     back, fwd = _pass_functions(lb.shape[1], ub.shape[1])
@@ -325,6 +326,8 @@ def reachability(s, R: Rows, x_start: float, x_end: float, stops, discretization
         raise Infeasible(int(empty[-1]), "controllable")
     Lc = np.append(out[0], L_end)
     Uc = np.append(np.maximum(out[1], out[0]), U_end)
+    if x_start is None:
+        x_start = Uc[0]
     if not (Lc[0] - tol <= x_start <= Uc[0] + tol):
         raise Infeasible(0, "start")
     x_first = min(max(x_start, Lc[0]), Uc[0])
@@ -337,57 +340,78 @@ def reachability(s, R: Rows, x_start: float, x_end: float, stops, discretization
     return np.array(x), np.array(u), (adm_lo, adm_hi), (np.array(Lc), np.array(Uc))
 
 
-def nlp(s, R: Rows, x_start, x_end, stops, discretization, jerk, dq, ddq, warm, ipopt_options=None, verbose=False):
-    """The NLP in y = sd (module docstring): (x (K,), u (K-1,), status, success, iterations, build, solve)."""
-    t0 = time.perf_counter()
-    A, B, D, C, LO, HI = R.arrays()
-    K = len(s)
-    ds = np.diff(s)
+_NLPS = {}
+
+
+def _nlp_solver(K, m, n, interpolation, jerk_joints, ipopt_options, verbose):
+    """The IPOPT solver of the NLP for K grid points and m rows, its coefficients parameters (memoised by
+    the structure: a new path of the same size reuses it): (solver, number of constraints)."""
+    key = (K, m, n, interpolation, jerk_joints, repr(sorted((ipopt_options or {}).items())), verbose)
+    if key in _NLPS:
+        return _NLPS[key]
     y = ca.SX.sym("y", K)
+    A, B, D, C = (ca.SX.sym(nm, K, m) for nm in "ABDC")
+    ds = ca.SX.sym("ds", K - 1)
+    dq, ddq = ca.SX.sym("dq", K, n), ca.SX.sym("ddq", K, n)
     x = y ** 2
     u = (x[1:] - x[:-1]) / (2 * ds)
-    g, glo, ghi = [], [], []
-    m = A.shape[1]
+    g = []
 
-    def add_rows(idx, uu, xx, yy):
+    def add_rows(a, b, e, c, uu, xx, yy):
         for j in range(m):
-            lo, hi = LO[idx, j], HI[idx, j]
-            expr = A[idx, j] * uu + B[idx, j] * xx + D[idx, j] * yy + C[idx, j]
-            g.append(expr)
-            glo.append(np.where(np.isfinite(lo), lo, -np.inf))
-            ghi.append(np.where(np.isfinite(hi), hi, np.inf))
+            g.append(a[:, j] * uu + b[:, j] * xx + e[:, j] * yy + c[:, j])
 
-    i0 = np.arange(K - 1)
-    add_rows(i0, u, x[:-1], y[:-1])
-    if discretization == "interpolation":
-        add_rows(i0 + 1, u, x[1:], y[1:])
+    add_rows(A[:-1, :], B[:-1, :], D[:-1, :], C[:-1, :], u, x[:-1], y[:-1])
+    if interpolation:
+        add_rows(A[1:, :], B[1:, :], D[1:, :], C[1:, :], u, x[1:], y[1:])
     else:
-        add_rows(np.array([K - 1]), u[-1], x[-1], y[-1])
-    if jerk is not None and K > 2:
-        qdd = [dq[:-1, j] * u + ddq[:-1, j] * x[:-1] for j in range(dq.shape[1])]
-        for j, J in enumerate(jerk):
-            if math.isfinite(J):
-                e = (qdd[j][1:] - qdd[j][:-1]) * (y[1:-1] + y[:-2]) / (2 * ds[:-1])
-                g.append(e)
-                glo.append(np.full(K - 2, -J))
-                ghi.append(np.full(K - 2, J))
+        add_rows(A[-1, :], B[-1, :], D[-1, :], C[-1, :], u[-1], x[-1], y[-1])
+    for j in jerk_joints:
+        qdd = dq[:-1, j] * u + ddq[:-1, j] * x[:-1]
+        g.append((qdd[1:] - qdd[:-1]) * (y[1:-1] + y[:-2]) / (2 * ds[:-1]))
+    f = ca.sum1(2 * ds / (y[1:] + y[:-1]))
+    G = ca.vertcat(*g)
+    P = ca.vertcat(ca.vec(A), ca.vec(B), ca.vec(D), ca.vec(C), ds, ca.vec(dq), ca.vec(ddq))
+    opts = {"ipopt.print_level": 5 if verbose else 0, "print_time": False, "ipopt.tol": 1e-9,
+            "ipopt.acceptable_tol": 1e-7, "ipopt.max_iter": 3000, "ipopt.mu_strategy": "monotone"}
+    opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
+    solver = ca.nlpsol("path_timing", "ipopt", {"x": y, "f": f, "g": G, "p": P}, opts)
+    _NLPS[key] = solver
+    if len(_NLPS) > 16:
+        _NLPS.pop(next(iter(_NLPS)))
+    return solver
+
+
+def nlp(s, R: Rows, x_start, x_end, stops, discretization, jerk, dq, ddq, warm, ipopt_options=None, verbose=False):
+    """The NLP in y = sd (module docstring): (x (K,), u (K-1,), status, success, iterations, build, solve).
+    x_start, x_end None: free."""
+    t0 = time.perf_counter()
+    A, B, D, C, LO, HI = R.arrays()
+    K, m = A.shape
+    n = dq.shape[1]
+    ds = np.diff(s)
+    interp = discretization == "interpolation"
+    jj = tuple(j for j in range(n) if jerk is not None and math.isfinite(jerk[j])) if K > 2 else ()
+    solver = _nlp_solver(K, m, n, interp, jj, ipopt_options, verbose)
+    glo = [LO[:-1].T.reshape(-1)] + ([LO[1:].T.reshape(-1)] if interp else [LO[-1]])
+    ghi = [HI[:-1].T.reshape(-1)] + ([HI[1:].T.reshape(-1)] if interp else [HI[-1]])
+    for j in jj:
+        glo.append(np.full(K - 2, -jerk[j]))
+        ghi.append(np.full(K - 2, jerk[j]))
+    p = np.concatenate([A.T.reshape(-1), B.T.reshape(-1), D.T.reshape(-1), C.T.reshape(-1), ds,
+                        dq.T.reshape(-1), ddq.T.reshape(-1)])
     cap = np.sqrt(np.minimum(R.xcap, XMAX))
     lbx, ubx = np.zeros(K), cap.copy()
-    lbx[0] = ubx[0] = math.sqrt(x_start)
-    lbx[-1] = ubx[-1] = math.sqrt(x_end)
+    if x_start is not None:
+        lbx[0] = ubx[0] = math.sqrt(x_start)
+    if x_end is not None:
+        lbx[-1] = ubx[-1] = math.sqrt(x_end)
     for k in stops:
         lbx[k] = ubx[k] = 0.0
-    f = ca.sum1(2 * ds / (y[1:] + y[:-1]))
-    G = ca.vertcat(*g) if g else ca.SX(0, 1)
-    opts = {"ipopt.print_level": 5 if verbose else 0, "print_time": False, "ipopt.tol": 1e-10,
-            "ipopt.acceptable_tol": 1e-7, "ipopt.max_iter": 3000, "ipopt.mu_strategy": "adaptive"}
-    opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
-    solver = ca.nlpsol("path_timing", "ipopt", {"x": y, "f": f, "g": G}, opts)
     y0 = np.clip(warm, lbx, ubx)
     build = time.perf_counter() - t0
     t1 = time.perf_counter()
-    sol = solver(x0=y0, lbx=lbx, ubx=ubx, lbg=np.concatenate(glo) if glo else [],
-                 ubg=np.concatenate(ghi) if ghi else [])
+    sol = solver(x0=y0, p=p, lbx=lbx, ubx=ubx, lbg=np.concatenate(glo), ubg=np.concatenate(ghi))
     solve = time.perf_counter() - t1
     st = solver.stats()
     ys = np.maximum(np.array(sol["x"]).reshape(-1), 0.0)
