@@ -354,6 +354,11 @@ def time_optimal_path(robot, path, limits=None, grid=None, s=None, method: str =
         tool = tool_terms(robot, q, dq, ddq, task_accel_term(robot))
     label = lambda j: joint_label(robot, j)  # noqa: E731
     R = rows(robot, lim, q, dq, ddq, tool, label)
+    if stops:  # the rows of each corner from its incoming side, for the interval that arrives there
+        eps = 1e-10 * (sg[-1] - sg[0])
+        ql, dql, ddql = pobj.evaluate(sg[stops] - eps)
+        tl = tool_terms(robot, ql, dql, ddql, task_accel_term(robot)) if tool is not None else None
+        R.left = (stops, rows(robot, lim, ql, dql, ddql, tl, label))
     has_jerk = bool(np.isfinite(lim.jerk).any())
     chosen = method
     if method == "auto":
@@ -452,10 +457,11 @@ def sample_intervals(res: TimeOptimalPath, per_interval: int):
     return tt, s, sd, q, dq * sd[:, None], dq * u[:, None] + ddq * (sd ** 2)[:, None]
 
 
-def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int = 8):
+def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int = 8, resim_per_interval: int = 4):
     """(violations, resim): the limits at per_interval + 1 points across every interval of the answer,
-    sampled in time (torques from the robot's inverse_dynamics), and the CVODES replay of those
-    torques, linear between the samples (the one-sided values at each grid point)."""
+    sampled in time (torques from the robot's inverse_dynamics), and the CVODES replay of the torques
+    at resim_per_interval + 1 points across every interval, linear between them (the one-sided
+    values at each grid point, where the torque may jump)."""
     tf, s, sd, q, qd, qdd = sample_intervals(res, per_interval)
     tau = robot.inverse_dynamics(q, qd, qdd)
     where = f"{per_interval + 1} samples across each interval, in time"
@@ -474,8 +480,10 @@ def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int 
         viol["tool speed"] = Violation("tool speed limit", max(float(v[k] - lim.tool_speed), 0.0), "m/s", None,
                                        "the tool point", float(tf[k]), float(v[k]), lim.tool_speed, where)
     fd = plant.forward_dynamics(robot, 1e-3) if plant.has_coulomb(robot) else robot.functions["forward_dynamics"]
+    tr, _s, _sd, qr, qdr, qddr = sample_intervals(res, resim_per_interval)
     try:
-        resim = resimulate(robot, fd, lim.joint, tf, q, qd, tau, "linear", [], resim_tol, 2)
+        resim = resimulate(robot, fd, lim.joint, tr, qr, qdr, robot.inverse_dynamics(qr, qdr, qddr), "linear", [],
+                           resim_tol, 2)
     except RuntimeError:
         resim = None
     return viol, resim

@@ -81,6 +81,17 @@ class Rows:
         self.K = K
         self.cols = []   # (name, kind, joint, A, B, D, C, LO, HI)
         self.caps = []   # (name, kind, joint, xcap)
+        self.left = None  # (indices, Rows of those points from the left: a corner's incoming side)
+
+    def next_arrays(self):
+        """The arrays of points 1..K-1 as the interval before each sees them: at a corner, its rows
+        from the incoming side (self.left)."""
+        arrs = [a[1:].copy() for a in self.arrays()]
+        if self.left is not None:
+            idx, R2 = self.left
+            for a, b in zip(arrs, R2.arrays()):
+                a[np.asarray(idx) - 1] = b
+        return arrs
 
     def add(self, name, kind, joint, A, B, D, C, LO, HI):
         self.cols.append((name, kind, joint, A, B, D, C, LO, HI))
@@ -174,9 +185,10 @@ def _lines(A, B, C, LO, HI):
     return (lo_P, lo_Q), (up_P, up_Q), xlo, xhi, infeasible
 
 
-def _map_next(A, B, C, ds):
-    """Rows of point i+1 in the (u_i, x_i) of the interval before it: A' = A + 2 ds B (x_i+1 = x_i + 2 ds u_i)."""
-    return A[1:] + 2 * ds[:, None] * B[1:], B[1:], C[1:]
+def _map_next(A1, B1, C1, ds):
+    """Rows of point i+1 (A1, B1, C1: points 1..K-1) in the (u_i, x_i) of the interval before it:
+    A' = A + 2 ds B (x_i+1 = x_i + 2 ds u_i)."""
+    return A1 + 2 * ds[:, None] * B1, B1, C1
 
 
 def admissible(lines_lo, lines_up, xlo, xhi):
@@ -292,8 +304,9 @@ def reachability(s, R: Rows, x_start, x_end, stops, discretization: str):
     iP, iQ, jP, jQ = lP[:-1], lQ[:-1], uP[:-1], uQ[:-1]
     ilo, ihi, ibad = xlo[:-1].copy(), xhi[:-1].copy(), bad[:-1].any(axis=1)
     if discretization == "interpolation" and K > 1:
-        A2, B2, C2 = _map_next(A, B, C, ds)
-        (lP2, lQ2), (uP2, uQ2), xlo2, xhi2, bad2 = _lines(A2, B2, C2, LO[1:], HI[1:])
+        An, Bn, _Dn, Cn, LOn, HIn = R.next_arrays()
+        A2, B2, C2 = _map_next(An, Bn, Cn, ds)
+        (lP2, lQ2), (uP2, uQ2), xlo2, xhi2, bad2 = _lines(A2, B2, C2, LOn, HIn)
         iP, iQ = np.hstack([iP, lP2]), np.hstack([iQ, lQ2])
         jP, jQ = np.hstack([jP, uP2]), np.hstack([jQ, uQ2])
         ilo, ihi = np.maximum(ilo, xlo2), np.minimum(ihi, xhi2)   # mapped rows with A' = 0 bound x_i
@@ -351,6 +364,7 @@ def _nlp_solver(K, m, n, interpolation, jerk_joints, ipopt_options, verbose):
         return _NLPS[key]
     y = ca.SX.sym("y", K)
     A, B, D, C = (ca.SX.sym(nm, K, m) for nm in "ABDC")
+    An, Bn, Dn, Cn = (ca.SX.sym(nm + "n", K - 1, m) for nm in "ABDC")
     ds = ca.SX.sym("ds", K - 1)
     dq, ddq = ca.SX.sym("dq", K, n), ca.SX.sym("ddq", K, n)
     x = y ** 2
@@ -363,7 +377,7 @@ def _nlp_solver(K, m, n, interpolation, jerk_joints, ipopt_options, verbose):
 
     add_rows(A[:-1, :], B[:-1, :], D[:-1, :], C[:-1, :], u, x[:-1], y[:-1])
     if interpolation:
-        add_rows(A[1:, :], B[1:, :], D[1:, :], C[1:, :], u, x[1:], y[1:])
+        add_rows(An, Bn, Dn, Cn, u, x[1:], y[1:])
     else:
         add_rows(A[-1, :], B[-1, :], D[-1, :], C[-1, :], u[-1], x[-1], y[-1])
     for j in jerk_joints:
@@ -371,7 +385,8 @@ def _nlp_solver(K, m, n, interpolation, jerk_joints, ipopt_options, verbose):
         g.append((qdd[1:] - qdd[:-1]) * (y[1:-1] + y[:-2]) / (2 * ds[:-1]))
     f = ca.sum1(2 * ds / (y[1:] + y[:-1]))
     G = ca.vertcat(*g)
-    P = ca.vertcat(ca.vec(A), ca.vec(B), ca.vec(D), ca.vec(C), ds, ca.vec(dq), ca.vec(ddq))
+    P = ca.vertcat(ca.vec(A), ca.vec(B), ca.vec(D), ca.vec(C), ca.vec(An), ca.vec(Bn), ca.vec(Dn), ca.vec(Cn), ds,
+                   ca.vec(dq), ca.vec(ddq))
     opts = {"ipopt.print_level": 5 if verbose else 0, "print_time": False, "ipopt.tol": 1e-9,
             "ipopt.acceptable_tol": 1e-7, "ipopt.max_iter": 3000, "ipopt.mu_strategy": "monotone"}
     opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
@@ -393,12 +408,14 @@ def nlp(s, R: Rows, x_start, x_end, stops, discretization, jerk, dq, ddq, warm, 
     interp = discretization == "interpolation"
     jj = tuple(j for j in range(n) if jerk is not None and math.isfinite(jerk[j])) if K > 2 else ()
     solver = _nlp_solver(K, m, n, interp, jj, ipopt_options, verbose)
-    glo = [LO[:-1].T.reshape(-1)] + ([LO[1:].T.reshape(-1)] if interp else [LO[-1]])
-    ghi = [HI[:-1].T.reshape(-1)] + ([HI[1:].T.reshape(-1)] if interp else [HI[-1]])
+    An, Bn, Dn, Cn, LOn, HIn = R.next_arrays()
+    glo = [LO[:-1].T.reshape(-1)] + ([LOn.T.reshape(-1)] if interp else [LO[-1]])
+    ghi = [HI[:-1].T.reshape(-1)] + ([HIn.T.reshape(-1)] if interp else [HI[-1]])
     for j in jj:
         glo.append(np.full(K - 2, -jerk[j]))
         ghi.append(np.full(K - 2, jerk[j]))
-    p = np.concatenate([A.T.reshape(-1), B.T.reshape(-1), D.T.reshape(-1), C.T.reshape(-1), ds,
+    p = np.concatenate([A.T.reshape(-1), B.T.reshape(-1), D.T.reshape(-1), C.T.reshape(-1), An.T.reshape(-1),
+                        Bn.T.reshape(-1), Dn.T.reshape(-1), Cn.T.reshape(-1), ds,
                         dq.T.reshape(-1), ddq.T.reshape(-1)])
     cap = np.sqrt(np.minimum(R.xcap, XMAX))
     lbx, ubx = np.zeros(K), cap.copy()
