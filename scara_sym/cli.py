@@ -8,6 +8,7 @@
     scara-sym bench [ARGS...]           the benchmark (scara_sym.bench), ARGS passed through
     scara-sym bench-sim [ARGS...]       the closed-loop simulation benchmark (scara_sym.bench_sim)
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
+    scara-sym bench-topp [ARGS...]      minimum time along a path against TOPP-RA (scara_sym.bench.topp)
     scara-sym notebooks [ARGS...]       regenerate the notebooks' stored outputs (scara_sym.notebooks)
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
@@ -114,7 +115,8 @@ def cmd_demo(args) -> int:
 
 
 #: commands whose arguments all go to another module's main(argv)
-PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks"}
+PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
+                "bench-topp": "bench.topp"}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
@@ -181,6 +183,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                      "their outputs (`scara-sym notebooks --help`)")
     sub.add_parser("bench-opt", add_help=False, help="solve times of minimum-time trajectory optimisation for N = 50, "
                                                      "100, 200 (`scara-sym bench-opt --help`)")
+    sub.add_parser("bench-topp", add_help=False, help="minimum time along a fixed path against TOPP-RA (toppra): "
+                                                      "durations and solve times (`scara-sym bench-topp --help`)")
     sub.add_parser("bench-sim", add_help=False, help="time 5 s of closed-loop PD at 1 ms against a Pinocchio loop "
                                                      "(`scara-sym bench-sim --help` for its options)")
     return parser

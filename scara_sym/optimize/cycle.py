@@ -244,11 +244,14 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
     for name in ("A", "B"):
         check_rest(robot, lim, qp[name], labels[name], idf, fname)
     if path == "fixed":
-        from .path_timing_cycle import fixed_path_cycle
+        from .path_timing_cycle import fixed_path_halves
 
-        return fixed_path_cycle(robot, pts, qp, lim, blend, grid, verbose, resim_tol,
-                                dict(place=place, direction=tuple(d), up=float(up), across=float(across),
-                                     yaw=float(yaw)))
+        halves = fixed_path_halves(robot, pts, qp, lim, blend, grid, verbose, resim_tol, float(yaw))
+        legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
+        return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0],
+                                 back=halves[1], leg_times=legs, points=pts, q_points=qp, place=place,
+                                 direction=tuple(d), up=float(up), across=float(across), yaw=float(yaw),
+                                 path="fixed", blend=float(blend))
     moving = np.zeros(n, dtype=bool)
     for a, b in (("A", "A_top"), ("A_top", "B_top"), ("B_top", "B")):
         moving |= qp[a] != qp[b]

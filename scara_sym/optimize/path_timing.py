@@ -285,25 +285,33 @@ def _infeasible(robot, e: Infeasible, s, q, R, lim, fname):
                                f"{why}", None, k, float(s[k]), e.reason)
 
 
-def _active(R, x, u, y, names_caps, xcap_cols):
-    A, B, D, C, LO, HI = R.arrays()
-    K = len(x)
-    uu = np.append(u, u[-1] if len(u) else 0.0)
-    v = A * uu[:, None] + B * x[:, None] + D * y[:, None] + C
+def _utilisation(v, LO, HI):
     with np.errstate(divide="ignore", invalid="ignore"):
         util = np.where(v >= 0, v / np.where(np.isfinite(HI) & (HI != 0), HI, np.inf),
                         v / np.where(np.isfinite(LO) & (LO != 0), LO, -np.inf))
+    return np.nan_to_num(util, nan=0.0)
+
+
+def _active(R, x, u, y, names_caps, xcap_cols, interpolation):
+    """Per grid point the limit at its bound (utilisation within 1e-4 of 1), "" where none: the rows
+    at the point with the interval's sdd, and (interpolation) the next point's rows with it too."""
+    A, B, D, C, LO, HI = R.arrays()
+    K = len(x)
+    uu = np.append(u, u[-1] if len(u) else 0.0)
+    util = _utilisation(A * uu[:, None] + B * x[:, None] + D * y[:, None] + C, LO, HI)
+    if interpolation and K > 1:
+        An, Bn, Dn, Cn, LOn, HIn = R.next_arrays()
+        nxt = _utilisation(An * u[:, None] + Bn * x[1:, None] + Dn * y[1:, None] + Cn, LOn, HIn)
+        util[:-1] = np.maximum(util[:-1], nxt)
+    with np.errstate(divide="ignore", invalid="ignore"):
         capu = x[:, None] / xcap_cols if xcap_cols.shape[1] else np.zeros((K, 0))
-    allu = np.hstack([np.nan_to_num(util, nan=0.0), np.nan_to_num(capu, nan=0.0)])
-    names = R.names + names_caps
-    out = []
-    for k in range(K):
-        if allu.shape[1] == 0:
-            out.append("")
-            continue
-        j = int(np.argmax(allu[k]))
-        out.append(names[j] if allu[k, j] >= 1 - 1e-4 and x[k] > 0 else "")
-    return out
+    allu = np.hstack([util, np.nan_to_num(capu, nan=0.0)])
+    names = np.array(R.names + names_caps + [""], dtype=object)
+    if allu.shape[1] == 0:
+        return [""] * K
+    j = np.argmax(allu, axis=1)
+    on = allu[np.arange(K), j] >= 1 - 1e-4
+    return list(names[np.where(on, j, len(names) - 1)])
 
 
 def _friction_text(robot, method):
@@ -404,7 +412,7 @@ def time_optimal_path(robot, path, limits=None, grid=None, s=None, method: str =
     tau = a * uu[:, None] + b * x[:, None] + d * y[:, None] + c
     caps = [nm for nm, *_r in R.caps]
     capcols = np.column_stack([cp[3] for cp in R.caps]) if R.caps else np.zeros((len(sg), 0))
-    active = _active(R, x, u, y, caps, capcols)
+    active = _active(R, x, u, y, caps, capcols, discretization == "interpolation")
     speed_cap = np.sqrt(np.minimum(R.xcap, XMAX))
     res = TimeOptimalPath(t=t, s=sg, sd=y, sdd=uu, q=q, qd=qd, qdd=qdd, tau=tau, duration=float(t[-1]),
                           active=active, sd_max=np.sqrt(np.clip(adm[1], 0, XMAX)), sd_speed=speed_cap,

@@ -7,24 +7,22 @@ rest at both ends; time_optimal_path times it. The legs end at the middle of eac
 """
 from __future__ import annotations
 
-import numpy as np
-
 from ..checks import positive_number
-from .cycle import PickAndPlaceCycle
 from .path_timing import time_optimal_path
 from .path_timing_paths import blended_polyline
 
-__all__ = ["fixed_path_cycle"]
+__all__ = ["fixed_path_halves"]
 
 
-def fixed_path_cycle(robot, pts, qp, lim, blend, grid, verbose, resim_tol, geometry) -> PickAndPlaceCycle:
-    """The cycle through the points pts (A, A_top, B_top, B) timed along its fixed blended path."""
+def fixed_path_halves(robot, pts, qp, lim, blend, grid, verbose, resim_tol, yaw) -> list:
+    """The two halves (A -> B, B -> A) of the cycle through pts (A, A_top, B_top, B), each timed along
+    its fixed blended path: two TimeOptimalPath, phases up, across, down."""
     fname = "pick_and_place_cycle"
     blend = positive_number(blend, "blend", fname)
     halves = []
     for src, dst in (("A", "B"), ("B", "A")):
         seq = [pts[src], pts[f"{src}_top"], pts[f"{dst}_top"], pts[dst]]
-        curve = blended_polyline(robot, seq, geometry["yaw"], blend, qp[src], fname)
+        curve = blended_polyline(robot, seq, yaw, blend, qp[src], fname)
         k = curve.knots
         # segments: up, arc, across, arc, down (an arc dropped where a corner is straight)
         arcs = [i for i, sg in enumerate(curve.segments) if hasattr(sg, "r")]
@@ -35,7 +33,4 @@ def fixed_path_cycle(robot, pts, qp, lim, blend, grid, verbose, resim_tol, geome
         if verbose:
             print(f"{fname} ({src} -> {dst}, fixed path): {res.duration:.4f} s ({res.method})", flush=True)
         halves.append(res)
-    legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
-    return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0], back=halves[1],
-                             leg_times=legs, points=pts, q_points=qp, overshoot=0.0, path="fixed", blend=blend,
-                             **geometry)
+    return halves
