@@ -8,8 +8,10 @@ Example 1: the model (D-H table, dynamic parameters, gravity, reflected rotor in
 Example 2: forward kinematics of q = [pi/4, -pi/6, 0.1, pi/3]: pose, position, ZYZ Euler angles.
 Example 3: closed-form IK of fk([pi/3, pi/4, 0.15, -pi/4]): both elbow branches with their FK errors.
 Example 4: the quintic from [0, 0, 0, 0] to [pi/2, -pi/4, 0.1, pi/2], t = 0:0.05:5: curves, animation;
-the same move in minimum time under the motor limits, and the standard pick-and-place cycle time.
-Example 5: the tutorial's Cartesian line refused (unreachable), the reachable variant animated.
+the same move in minimum time under the motor limits, and the standard pick-and-place cycle time, free
+and along a fixed path.
+Example 5: the tutorial's Cartesian line refused (unreachable), the reachable variant animated, and
+the same line in minimum time (time_optimal_path).
 Example 6: inverse dynamics along example 4's quintic, with and without the motor terms; peak
 torques; the motor sizing table.
 Example 7: the tutorial's PD run exactly, then PD + gravity compensation, computed torque and a
@@ -160,10 +162,17 @@ def example5(robot, out_dir: Path, out=sys.stdout) -> dict:
     path = cartesian_line(robot, EXAMPLE5_START, EXAMPLE5_END_REACHABLE, EXAMPLE5_T)
     print(f"The same line ending at z = 0.5 m: {len(path.t)} samples on the {path.branch} branch, largest tool "
           f"position error {path.position_error.max():.1e} m, peak joint speeds {_vec(np.abs(path.qd).max(axis=0))}", file=out)
+    fastest = cartesian_line(robot, EXAMPLE5_START, EXAMPLE5_END_REACHABLE, duration="min", grid=101)
+    timing = fastest.timing
+    spans = ", ".join(sorted({name for name, _a, _b in timing.active_spans()}))
+    print(f"The same line in minimum time (cartesian_line(..., duration='min'), the robot file's limits and friction): "
+          f"{timing.duration:.3f} s instead of 5 s ({timing.method}, {len(timing.s)} grid points, "
+          f"{1e3 * (timing.solve_time + timing.build_time):.0f} ms); limits at their bound: {spans}", file=out)
     out_dir.mkdir(parents=True, exist_ok=True)
     files = {"example5_animation": animate(robot, path.q, out_dir / "example5_line.gif", fps=20, trail=True,
                                            desired=path.positions, title="Cartesian straight line (dashed: desired)")}
-    return {"line_refusal": refusal, "line_error": float(path.position_error.max()), "files": files}
+    return {"line_refusal": refusal, "line_error": float(path.position_error.max()), "line_min_time": timing.duration,
+            "files": files}
 
 
 def example8(robot, out_dir: Path, out=sys.stdout, n: int = 5000) -> dict:
@@ -262,10 +271,17 @@ def example4_optimal(robot, out_dir: Path, out=sys.stdout) -> dict:
     cycle = optimize.pick_and_place_cycle(robot, verbose=False)
     print(f"  the standard SCARA cycle (up 25 mm, across 305 mm, down 25 mm and back) at "
           f"{_vec(optimize.TUTORIAL_PLACE, '{:g}')} m: {cycle.cycle_time:.3f} s", file=out)
+    sharp = optimize.pick_and_place_cycle(robot, verbose=False, path="fixed", blend=0.0, grid=101)
+    fixed = optimize.pick_and_place_cycle(robot, verbose=False, path="fixed", grid=101)
+    print(f"  the same cycle along a fixed path, timed by time_optimal_path: straight lines (the tool stops at the "
+          f"corners, as on the free cycle's level legs) {sharp.cycle_time:.3f} s, so choosing the path gains "
+          f"{100 * (sharp.cycle_time - cycle.cycle_time) / sharp.cycle_time:.1f} %; with the corners rounded by "
+          f"{fixed.blend * 1000:g} mm arcs (no stop) {fixed.cycle_time:.3f} s", file=out)
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "example4_minimum_time.png"
     optimize.plot_optimal(res, robot, path, compare=("quintic 5 s", t, q, qd, tau_q))
     return {"min_time": res.duration, "min_time_result": res, "cycle_time": cycle.cycle_time,
+            "fixed_cycle_time": fixed.cycle_time, "sharp_cycle_time": sharp.cycle_time,
             "files": {"example4_minimum_time": path}}
 
 
