@@ -270,12 +270,13 @@ def _infeasible(robot, e: Infeasible, s, q, R, lim, fname):
         j = int(np.argmax(np.where(bad[kk], hold[kk], -np.inf)))
         u = joint_units(robot, j)[2]
         count = int(bad.any(axis=1).sum())
-        where = "the whole path" if count == K else f"{count} of the {K} grid points"
+        where = f"every one of the {K} grid points (the whole path)" if count == K else \
+            f"{count} of the {K} grid points"
         return PathInfeasibleError(
             f"{fname}: the path cannot be followed: {joint_label(robot, j)} needs {abs(c[kk, j]):.4g} {u} to hold "
             f"against gravity (and friction) at path point {kk} (s = {s[kk]:.6g}, q = "
             f"{np.array2string(q[kk], precision=4, separator=', ')}), above its torque limit {L[j]:.4g} {u} by "
-            f"{hold[kk, j]:.4g} {u}; so at {where}", j, kk, float(s[kk]), "holding")
+            f"{hold[kk, j]:.4g} {u}; a joint short of its holding torque at {where}", j, kk, float(s[kk]), "holding")
     why = {"admissible": "no speed and acceleration along the path keep every limit there",
            "controllable": "from there on, no speed profile reaches the end within the limits",
            "start": "the path cannot start with the given speed sd_start",

@@ -387,7 +387,7 @@ def _nlp_solver(K, m, n, interpolation, jerk_joints, ipopt_options, verbose):
     G = ca.vertcat(*g)
     P = ca.vertcat(ca.vec(A), ca.vec(B), ca.vec(D), ca.vec(C), ca.vec(An), ca.vec(Bn), ca.vec(Dn), ca.vec(Cn), ds,
                    ca.vec(dq), ca.vec(ddq))
-    opts = {"ipopt.print_level": 5 if verbose else 0, "print_time": False, "ipopt.tol": 1e-9,
+    opts = {"ipopt.print_level": 5 if verbose else 0, "ipopt.sb": "yes", "print_time": False, "ipopt.tol": 1e-9,
             "ipopt.acceptable_tol": 1e-7, "ipopt.max_iter": 3000, "ipopt.mu_strategy": "monotone"}
     opts.update({f"ipopt.{k}": v for k, v in (ipopt_options or {}).items()})
     solver = ca.nlpsol("path_timing", "ipopt", {"x": y, "f": f, "g": G, "p": P}, opts)
