@@ -42,7 +42,8 @@ def untimed(text):
     """A summary without its solve times (they differ from run to run)."""
     import re
 
-    return re.sub(r" in [0-9.]+ ms( \(\+ build [0-9.]+ ms, (\d+ IPOPT iterations)\))?", r" (\2)", text).replace(" ()", "")
+    return re.sub(r"; solve time [0-9.]+ ms( \(\+ build [0-9.]+ ms, (\d+ IPOPT iterations)\))?", r" (\2)",
+                  text).replace(" ()", "")
 
 
 # %% [markdown]

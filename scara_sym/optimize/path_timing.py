@@ -198,7 +198,7 @@ class TimeOptimalPath:
 
     def summary(self) -> str:
         lines = [f"time-optimal path timing ({self.method}, {self.discretization}, {len(self.s)} grid points): "
-                 f"{self.status}; duration {self.duration:.6g} s; solved in {1e3 * self.solve_time:.2f} ms"
+                 f"{self.status}; duration {self.duration:.6g} s; solve time {1e3 * self.solve_time:.2f} ms"
                  + (f" (+ build {1e3 * self.build_time:.1f} ms, {self.iterations} IPOPT iterations)"
                     if self.method == "nlp" else "")]
         pk = ", ".join(f"{p:.4g}" for p in self.peak_torque)
@@ -287,10 +287,10 @@ def _infeasible(robot, e: Infeasible, s, q, R, lim, fname):
 
 
 def _utilisation(v, LO, HI):
-    with np.errstate(divide="ignore", invalid="ignore"):
-        util = np.where(v >= 0, v / np.where(np.isfinite(HI) & (HI != 0), HI, np.inf),
-                        v / np.where(np.isfinite(LO) & (LO != 0), LO, -np.inf))
-    return np.nan_to_num(util, nan=0.0)
+    """v / HI where v >= 0, v / LO where v < 0 (0 where that bound is absent or zero)."""
+    bound = np.where(v >= 0, HI, LO)
+    ok = np.isfinite(bound) & (bound != 0)
+    return np.where(ok, v / np.where(ok, bound, 1.0), 0.0)
 
 
 def _active(R, x, u, y, names_caps, xcap_cols, interpolation):
@@ -304,9 +304,9 @@ def _active(R, x, u, y, names_caps, xcap_cols, interpolation):
         An, Bn, Dn, Cn, LOn, HIn = R.next_arrays()
         nxt = _utilisation(An * u[:, None] + Bn * x[1:, None] + Dn * y[1:, None] + Cn, LOn, HIn)
         util[:-1] = np.maximum(util[:-1], nxt)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        capu = x[:, None] / xcap_cols if xcap_cols.shape[1] else np.zeros((K, 0))
-    allu = np.hstack([util, np.nan_to_num(capu, nan=0.0)])
+    ok = np.isfinite(xcap_cols) & (xcap_cols > 0)
+    capu = np.where(ok, x[:, None] / np.where(ok, xcap_cols, 1.0), 0.0)
+    allu = np.hstack([util, capu])
     names = np.array(R.names + names_caps + [""], dtype=object)
     if allu.shape[1] == 0:
         return [""] * K
@@ -320,7 +320,7 @@ def _friction_text(robot, method):
     parts = []
     if any(B != 0 for *_x, B in motors):
         parts.append("viscous B G^2 qd" + (" (in the NLP)" if method == "nlp" else ""))
-    if plant.has_coulomb(robot):
+    if any(abs(Tp) > 0 or abs(Tn) > 0 for Tp, Tn, _G, _B in motors):
         parts.append("Coulomb |G| Tc(sign dq/ds), exact along the path")
     return ", ".join(parts) if parts else "none"
 

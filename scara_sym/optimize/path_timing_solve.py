@@ -39,6 +39,8 @@ import time
 import casadi as ca
 import numpy as np
 
+from .. import compiled
+
 __all__ = ["dynamics_terms", "tool_terms", "Rows", "rows", "reachability", "nlp", "admissible", "XMAX"]
 
 XMAX = 1e12  # sd^2 beyond this is "unbounded": no limit holds the speed there
@@ -86,6 +88,8 @@ class Rows:
     def next_arrays(self):
         """The arrays of points 1..K-1 as the interval before each sees them: at a corner, its rows
         from the incoming side (self.left)."""
+        if self.left is None:
+            return [a[1:] for a in self.arrays()]
         arrs = [a[1:].copy() for a in self.arrays()]
         if self.left is not None:
             idx, R2 = self.left
@@ -95,16 +99,22 @@ class Rows:
 
     def add(self, name, kind, joint, A, B, D, C, LO, HI):
         self.cols.append((name, kind, joint, A, B, D, C, LO, HI))
+        self._arrays = None
 
     def cap(self, name, kind, joint, xcap):
         self.caps.append((name, kind, joint, xcap))
 
     def arrays(self):
-        K = self.K
-        if not self.cols:
-            z = np.zeros((K, 0))
-            return z, z, z, z, z, z
-        return tuple(np.column_stack([np.broadcast_to(c[i], (K,)) for c in self.cols]) for i in range(3, 9))
+        """(A, B, D, C, LO, HI), each (K, m) (made once; read-only)."""
+        if getattr(self, "_arrays", None) is None:
+            K, m = self.K, len(self.cols)
+            out = np.empty((6, K, m))
+            for j, c in enumerate(self.cols):
+                for i in range(6):
+                    out[i, :, j] = c[3 + i]
+            out.setflags(write=False)
+            self._arrays = tuple(out)
+        return self._arrays
 
     @property
     def names(self):
@@ -118,7 +128,7 @@ class Rows:
 
     @property
     def has_viscous(self):
-        return any(np.any(c[5] != 0) for c in self.cols)
+        return bool(len(self.cols)) and bool(np.any(self.arrays()[2] != 0))
 
 
 def rows(robot, limits, q, dq, ddq, tool=None, label=None) -> Rows:
@@ -216,20 +226,72 @@ CHUNK = 100  # intervals per call of a pass Function
 
 
 def _run(f, state, P):
-    """Run a pass Function over the columns of P, CHUNK at a time (the last chunk padded with copies
-    of its final column, whose outputs are dropped): the outputs (rows, columns of P)."""
+    """Run a pass over the columns of P (rows: the per-interval parameters), CHUNK intervals per call
+    of `f` (a _Pass; the last chunk padded with copies of its final column, whose outputs are
+    dropped): the per-interval outputs (rows, columns of P)."""
     m, T = P.shape
+    PT = np.ascontiguousarray(P.T)  # row-major (T, m): each chunk of rows is CasADi's column-major (m, CHUNK)
     outs = []
+    state = np.ascontiguousarray(state, dtype=float)
     for a in range(0, T, CHUNK):
-        blk = P[:, a:a + CHUNK]
-        w = blk.shape[1]
+        blk = PT[a:a + CHUNK]
+        w = blk.shape[0]
         if w < CHUNK:
-            blk = np.hstack([blk, np.repeat(blk[:, -1:], CHUNK - w, axis=1)])
-        st, o = f(state, blk)
-        o = np.array(o)[:, :w]
-        outs.append(o)
-        state = np.array(st)[:, -1] if w == CHUNK else None
+            blk = np.vstack([blk, np.repeat(blk[-1:], CHUNK - w, axis=0)])
+        acc, o = f(state, blk)
+        outs.append(o[:w].T)
+        state = acc[w - 1].copy()
     return np.hstack(outs)
+
+
+class _Pass:
+    """A pass Function called through its buffer on numpy memory (no argument conversion): compiled C
+    from the project's compiled backend when a compiler works (scara_sym.compiled, cached on disk),
+    else CasADi's virtual machine."""
+
+    def __init__(self, f):
+        self.f, self.kind = f, "interpreted"
+        backend = _backend()
+        if backend is not None:
+            try:
+                self.f, _maps = compiled.build(f, backend.compiler, backend.folder, chunks=(1,))
+                self.kind = "compiled"
+            except compiled.CompileError:
+                pass
+        self.n_acc, self.n_out = f.size1_out(0), f.size1_out(1)
+
+    def __call__(self, state, blk):
+        buf, trig = self.f.buffer()
+        acc, out = np.empty((CHUNK, self.n_acc)), np.empty((CHUNK, self.n_out))
+        buf.set_arg(0, memoryview(state))
+        buf.set_arg(1, memoryview(np.ascontiguousarray(blk).reshape(-1)))
+        buf.set_res(0, memoryview(acc.reshape(-1)))
+        buf.set_res(1, memoryview(out.reshape(-1)))
+        trig()
+        return acc, out
+
+
+_BACKEND = []
+
+
+def _backend():
+    """The compiled backend of the session ($SCARA_SYM_BACKEND, as robots use), or None: interpret."""
+    if not _BACKEND:
+        try:
+            b = compiled.select_backend()
+        except compiled.CompileError:
+            b = None
+        _BACKEND.append(b if b is not None and b.kind == "compiled" else None)
+    return _BACKEND[0]
+
+
+def line_slots(m: int) -> int:
+    """The number of line slots a pass Function has for m lines: 8, 16, 32, ... (absent lines padded),
+    so that few pass Functions serve every problem."""
+    k = 8
+    while k < m:
+        k *= 2
+    return k
 
 
 def _pass_functions(ml: int, mu: int):
@@ -261,7 +323,8 @@ def _pass_functions(ml: int, mu: int):
     tol = 1e-9 * ca.fmax(1.0, ca.fabs(lo))
     empty = hi < lo - tol
     new = ca.vertcat(lo, ca.fmax(hi, lo))
-    back = ca.Function("topp_back", [st, p], [new, ca.vertcat(lo, hi, empty)]).mapaccum("topp_back_pass", steps)
+    back = _Pass(ca.Function("topp_back", [st, p], [new, ca.vertcat(lo, hi, empty)]).mapaccum(
+        f"topp_back_{ml}_{mu}", steps))
     x = ca.SX.sym("x")
     f = ca.SX.sym("f", 2 * mu + 2 * ml + 3)
     uh = inf
@@ -274,7 +337,7 @@ def _pass_functions(ml: int, mu: int):
     nxt = ca.fmin(Un, x + d2 * uh)
     nxt = ca.fmin(ca.fmax(nxt, ca.fmax(Ln, x + d2 * ul)), Un)
     nxt = ca.fmax(nxt, 0.0)
-    fwd = ca.Function("topp_fwd", [x, f], [nxt, nxt]).mapaccum("topp_fwd_pass", steps)
+    fwd = _Pass(ca.Function("topp_fwd", [x, f], [nxt, nxt]).mapaccum(f"topp_fwd_{ml}_{mu}", steps))
     _PASSES[key] = (back, fwd)
     if len(_PASSES) > 64:
         _PASSES.pop(next(iter(_PASSES)))
@@ -328,10 +391,14 @@ def reachability(s, R: Rows, x_start, x_end, stops, discretization: str):
     ub, ua = 1 + two * jQ, two * jP          # absent upper lines: alpha = +inf
     lb = np.where(lb == 0, 1e-300, lb)       # beta = 0: the condition r >= 0 alone, which 1e-300 keeps exactly
     ub = np.where(ub == 0, 1e-300, ub)
+    ml, mu = line_slots(lb.shape[1]), line_slots(ub.shape[1])
+    pad = lambda a, k, v: np.hstack([a, np.full((a.shape[0], k - a.shape[1]), v)])  # noqa: E731
+    lb, la, ub, ua = pad(lb, ml, 1.0), pad(la, ml, -np.inf), pad(ub, mu, 1.0), pad(ua, mu, np.inf)
+    iP, iQ, jP, jQ = pad(iP, ml, -np.inf), pad(iQ, ml, 0.0), pad(jP, mu, np.inf), pad(jQ, mu, 0.0)
     L_end, U_end = (adm_lo[-1], adm_hi[-1]) if x_end is None else (max(adm_lo[-1], x_end), min(adm_hi[-1], x_end))
     if U_end < L_end - tol:
         raise Infeasible(K - 1, "end")
-    back, fwd = _pass_functions(lb.shape[1], ub.shape[1])
+    back, fwd = _pass_functions(ml, mu)
     P = np.vstack([lb.T, la.T, ub.T, ua.T, adm_lo[None, :-1], adm_hi[None, :-1]])[:, ::-1]
     out = _run(back, np.array([L_end, U_end]), P)[:, ::-1]   # (3, K-1): L_i, U_i, empty flag, i = 0..K-2
     empty = np.flatnonzero(out[2] > 0)
