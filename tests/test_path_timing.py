@@ -207,3 +207,36 @@ def test_the_cycle_along_a_fixed_path(rigid):
     assert fixed.max_deviation < 1e-3 and "fixed path" in fixed.summary()
     P = rigid.fk(fixed.outbound.q)[:, :3, 3]
     assert np.allclose(P[0], fixed.points["A"], atol=1e-12) and np.allclose(P[-1], fixed.points["B"], atol=1e-12)
+
+
+def test_coulomb_friction_takes_the_sign_of_the_path(rigid):
+    # 0.02 N m at the motor (x |G| = 2 N m at the link) on joints 1 and 2: exact along the path
+    coul = rigid.with_params(Tc_pos_1=0.02, Tc_neg_1=-0.02, Tc_pos_2=0.03, Tc_neg_2=-0.01)
+    base = time_optimal_path(rigid, Q_PATH, grid=101, check=False)
+    res = time_optimal_path(coul, Q_PATH, grid=101)
+    assert res.method == "reachability" and "Coulomb" in res.friction
+    assert res.duration > base.duration
+    # the torques of the answer, from the robot's own inverse dynamics (exact Coulomb term) inside the intervals
+    assert res.violations["torque"].amount < 1e-3 * 380
+
+
+def test_the_plots(rigid, tmp_path):
+    from scara_sym.plots.phase import plot_path_timing, plot_phase
+
+    res = time_optimal_path(rigid, np.array([(0.30, -0.10, 0.45, 0.0), (0.30, 0.10, 0.45, 0.0),
+                                             (0.20, 0.10, 0.45, 0.0)]), cartesian=True, grid=51, check=False)
+    assert plot_phase(res, tmp_path / "phase.png") is not None and (tmp_path / "phase.png").stat().st_size > 0
+    plot_path_timing(res, rigid, tmp_path / "timing.png")
+    assert (tmp_path / "timing.png").stat().st_size > 0
+    with pytest.raises(InputError, match="TimeOptimalPath"):
+        plot_phase(object())
+
+
+@pytest.mark.slow
+def test_bench_topp_runs(capsys):
+    pytest.importorskip("toppra")
+    from scara_sym.bench import topp
+
+    assert topp.main(["--grid", "30", "60", "--repeat", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "toppra" in out and "ratio" in out and "with the robot file's friction" in out
