@@ -65,6 +65,18 @@ def _scaling(t: np.ndarray, kind: str):
     raise InputError(f"cartesian_line: scaling must be 'quintic' or 'trapezoidal', got {kind!r}")
 
 
+def _ends(robot, start, end):
+    """The two poses as (x, y, z, yaw) each; InputError for a batch."""
+    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
+    ends = []
+    for name, pose in (("start", start), ("end", end)):
+        X, _tilt, batch = poses_to_xyzyaw(pose, tool_down)
+        if batch:
+            raise InputError(f"cartesian_line: {name} must be one pose, got a batch of {len(X)}")
+        ends.append(X[0])
+    return ends
+
+
 def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -135,14 +147,7 @@ def cartesian_line(robot: RobotLike, start, end, t=None, scaling: str = "quintic
     t = time_vector(t, fname)
     if q_start is not None:
         q_start = state_vector(q_start, robot.n, "q_start", fname)
-    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
-    ends = []
-    for name, pose in (("start", start), ("end", end)):
-        X, tilt, batch = poses_to_xyzyaw(pose, tool_down)
-        if batch:
-            raise InputError(f"cartesian_line: {name} must be one pose, got a batch of {len(X)}")
-        ends.append(X[0])
-    p0, p1 = ends
+    p0, p1 = _ends(robot, start, end)
     s, ds, dds = _scaling(t, scaling)
     dyaw = _wrap(p1[3] - p0[3])
     poses = np.empty((len(t), 4))
@@ -181,13 +186,7 @@ def cartesian_line(robot: RobotLike, start, end, t=None, scaling: str = "quintic
 def _min_time_line(robot, start, end, samples, q_start, limits, grid) -> CartesianPath:
     """cartesian_line(..., duration="min"): the line timed by robot.time_optimal_path, sampled evenly in time."""
     fname = "cartesian_line"
-    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
-    ends = []
-    for name, pose in (("start", start), ("end", end)):
-        X, _tilt, batch = poses_to_xyzyaw(pose, tool_down)
-        if batch:
-            raise InputError(f"{fname}: {name} must be one pose, got a batch of {len(X)}")
-        ends.append(X[0])
+    ends = _ends(robot, start, end)
     N = 101 if samples is None else samples
     if np.ndim(N) != 0 or int(N) != N or N < 2:
         raise InputError(f"{fname}: with duration='min', t is the number of samples (>= 2), got {samples!r}")

@@ -52,7 +52,7 @@ from .checks import resimulate, violations_at
 from .path_timing_paths import as_path, task_accel_term
 from .path_timing_solve import XMAX, Infeasible, nlp, reachability, rows, tool_terms
 from .problem import Limits, joint_label, joint_units
-from .results import Resimulation, Violation
+from .results import OptimalTrajectory, Resimulation, Violation
 
 __all__ = ["PATH_METHODS", "DISCRETIZATIONS", "PathLimits", "PathInfeasibleError", "TimeOptimalPath",
            "time_optimal_path"]
@@ -160,17 +160,13 @@ class TimeOptimalPath:
     tau_hold: str = "linear"
     solver: str = "reachability"
 
-    @property
-    def peak_torque(self) -> np.ndarray:
-        return np.abs(self.tau).max(axis=0)
-
-    @property
-    def peak_speed(self) -> np.ndarray:
-        return np.abs(self.qd).max(axis=0)
+    peak_torque = OptimalTrajectory.peak_torque  # max |tau_i| over the grid points (n,)
+    peak_speed = OptimalTrajectory.peak_speed    # max |qd_i| (n,)
 
     def torque_utilisation(self) -> np.ndarray:
+        """|tau| / tau_max (K, n) (0 where there is no limit)."""
         L = self.limits.joint.torque
-        return np.where(np.isfinite(L), np.abs(self.tau) / np.where(np.isfinite(L), L, 1.0), 0.0)
+        return np.abs(self.tau) / np.where(np.isfinite(L), L, np.inf)
 
     def active_spans(self) -> list[tuple[str, float, float]]:
         """(limit, s_start, s_end) of each run of grid points where one limit is active."""
