@@ -20,7 +20,10 @@ x + 2 ds l_j(x) <= U_i+1, for every upper line h_k(x), x + 2 ds h_k(x) >= L_i+1 
 few float operations per line). The forward pass then takes the largest reachable x at each next
 point inside its controllable set: x_i+1 = min(U_i+1, x_i + 2 ds h(x_i)), which is time-optimal for
 the discretised problem (TOPP-RA's theorem). The admissible x at each point (the maximum velocity
-curve) is computed for the whole grid at once, from every pair of lower and upper lines.
+curve) is computed for the whole grid at once, from every pair of lower and upper lines. The two
+sequential passes are CasADi mapaccum Functions of CHUNK intervals, compiled to C by the project's
+backend (scara_sym.compiled: cached on disk by content hash, CasADi's interpreter without a
+compiler) and called through their buffers on numpy memory: a few microseconds per 100 intervals.
 
 "nlp": the same grid and rows as a smooth NLP in y (sd at the grid points), u_i = (y_i+1^2 - y_i^2)
 / (2 ds_i), minimising sum 2 ds_i / (y_i + y_i+1), solved by IPOPT through CasADi, warm-started from
