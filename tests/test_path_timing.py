@@ -153,6 +153,8 @@ def test_callable_paths_and_bad_input(rigid):
         time_optimal_path(rigid, Q_PATH, {"sped": 1.0})
     with pytest.raises(LimitError, match="joint 3 \\(q3\\) reaches"):
         time_optimal_path(rigid, Q_PATH + [0, 0, 0.1, 0])
+    with pytest.raises(InputError, match="no limit bounds the speed"):
+        time_optimal_path(rigid, Q_PATH, {"speed": INF, "torque": INF})
 
 
 def test_against_toppra_on_the_same_path(rigid):

@@ -75,14 +75,26 @@ class PathInfeasibleError(LimitError):
 
 @dataclass(frozen=True)
 class PathLimits:
-    """joint: optimize.Limits (position, speed, torque); acceleration, jerk (n,); tool_speed,
-    tool_acceleration (floats); inf where there is none."""
+    """joint: optimize.Limits (position, speed, torque, also as properties here); acceleration, jerk
+    (n,); tool_speed, tool_acceleration (floats); inf where there is none."""
 
     joint: Limits
     acceleration: np.ndarray
     jerk: np.ndarray
     tool_speed: float = math.inf
     tool_acceleration: float = math.inf
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.joint.position
+
+    @property
+    def speed(self) -> np.ndarray:
+        return self.joint.speed
+
+    @property
+    def torque(self) -> np.ndarray:
+        return self.joint.torque
 
     @classmethod
     def of(cls, robot, limits=None, fname: str = FNAME) -> "PathLimits":
@@ -389,6 +401,13 @@ def time_optimal_path(robot, path, limits=None, grid=None, s=None, method: str =
         x, u, status, success, iters, build, _ = nlp(sg, R, x0, x1, stops, discretization,
                                                      lim.jerk if has_jerk else None, dq, ddq, np.sqrt(x),
                                                      ipopt_options, verbose)
+        if not success:
+            raise PathInfeasibleError(f"{fname}: IPOPT found no timing of the path within the limits ({status} after "
+                                      f"{iters} iterations; the reachability answer without "
+                                      + ("viscous friction" if R.has_viscous else "") + (" and " if R.has_viscous
+                                                                                          and has_jerk else "")
+                                      + ("jerk limits" if has_jerk else "") + " exists): try a finer grid, or "
+                                      f"ipopt_options", None, None, None, "nlp")
     y = np.sqrt(x)
     ds = np.diff(sg)
     with np.errstate(divide="ignore"):
