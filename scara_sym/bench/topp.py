@@ -133,9 +133,9 @@ def main(argv=None) -> int:
     if any(K < 3 for K in args.grid):
         print("scara-sym bench-topp: every grid needs at least 3 points", file=sys.stderr)
         return 2
-    try:
-        import toppra  # noqa: F401
-    except ImportError:
+    import importlib.util
+
+    if importlib.util.find_spec("toppra") is None:
         print("scara-sym bench-topp: needs toppra (pip install 'scara-sym[bench]')", file=sys.stderr)
         return 2
     m = measure(args.grid, args.repeat)

@@ -402,12 +402,11 @@ def time_optimal_path(robot, path, limits=None, grid=None, s=None, method: str =
                                                      lim.jerk if has_jerk else None, dq, ddq, np.sqrt(x),
                                                      ipopt_options, verbose)
         if not success:
+            without = " and ".join(w for w, on in (("viscous friction", R.has_viscous), ("jerk limits", has_jerk))
+                                   if on)
             raise PathInfeasibleError(f"{fname}: IPOPT found no timing of the path within the limits ({status} after "
-                                      f"{iters} iterations; the reachability answer without "
-                                      + ("viscous friction" if R.has_viscous else "") + (" and " if R.has_viscous
-                                                                                          and has_jerk else "")
-                                      + ("jerk limits" if has_jerk else "") + " exists): try a finer grid, or "
-                                      f"ipopt_options", None, None, None, "nlp")
+                                      f"{iters} iterations; a timing without {without} exists): try a finer grid, "
+                                      f"or other ipopt_options", None, None, None, "nlp")
     y = np.sqrt(x)
     ds = np.diff(sg)
     with np.errstate(divide="ignore"):

@@ -30,7 +30,7 @@ from ..errors import InputError, LimitError, ScaraSymError
 from ..ik import poses_to_xyzyaw
 
 __all__ = ["JointSpline", "CallablePath", "CartesianCurve", "PiecewiseQuadratic", "Line", "Arc", "as_path",
-           "corner_path", "blended_polyline", "chord_spline", "YAW_LENGTH"]
+           "corner_path", "blended_polyline", "task_accel_term", "YAW_LENGTH"]
 
 #: metres of path length one radian of tool yaw counts as, when a Cartesian path's parameter is its length
 YAW_LENGTH = 0.1
@@ -362,18 +362,3 @@ class PiecewiseQuadratic:
         h = (s - self.t[k])[:, None]
         a = self.qdds[k]
         return self.qs[k] + self.qds[k] * h + a * h ** 2 / 2, self.qds[k] + a * h, a.copy()
-
-
-def chord_spline(Q, fname=None) -> JointSpline:
-    """A cubic spline through the samples Q (M, n) of a motion, parameterised by their joint-space
-    chord length (normalised to [0, 1]; samples closer than 1e-12 to the last one kept are dropped)."""
-    Q = np.asarray(Q, dtype=float)
-    keep = [0]
-    for k in range(1, len(Q)):
-        if np.linalg.norm(Q[k] - Q[keep[-1]]) > 1e-9:
-            keep.append(k)
-    Q = Q[keep]
-    if len(Q) < 2:
-        raise InputError(f"{_who(fname)}: the motion does not move: no path to time")
-    d = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(Q, axis=0), axis=1))])
-    return JointSpline(Q, d / d[-1], fname)
