@@ -56,7 +56,7 @@ def untimed(text):
 
 # %%
 corner = np.array([(0.30, -0.10, 0.45, 0.0), (0.30, 0.10, 0.45, 0.0), (0.20, 0.10, 0.45, 0.0)])
-res = rigid.time_optimal_path(corner, cartesian=True, grid=201)
+res = rigid.time_optimal_path(corner, cartesian=True, grid=101)
 print(untimed(res.summary()))
 plot_path_timing(res, rigid, figures / "corner.png")
 display(Image(filename=figures / "corner.png"))
@@ -69,7 +69,7 @@ display(Image(filename=figures / "corner.png"))
 # at the link), the NLP takes over:
 
 # %%
-visc = robot.time_optimal_path(corner, cartesian=True, grid=201)
+visc = robot.time_optimal_path(corner, cartesian=True, grid=101)
 print(untimed(visc.summary()))
 print(f"\nviscous friction changes the duration by {100 * (visc.duration - res.duration) / res.duration:+.2f} %")
 
@@ -80,7 +80,7 @@ print(f"\nviscous friction changes the duration by {100 * (visc.duration - res.d
 
 # %%
 for limits in ({"tool_speed": 0.5}, {"acceleration": 30.0}, {"jerk": 2000.0}):
-    r = rigid.time_optimal_path(corner, cartesian=True, grid=201, limits=limits, check=False)
+    r = rigid.time_optimal_path(corner, cartesian=True, grid=101, limits=limits, check=False)
     print(f"{str(limits):<24} {r.duration:.4f} s ({r.method}); active: "
           f"{', '.join(sorted({name for name, _a, _b in r.active_spans()}))}")
 
