@@ -242,3 +242,14 @@ def test_bench_topp_runs(capsys):
     assert topp.main(["--grid", "30", "60", "--repeat", "1"]) == 0
     out = capsys.readouterr().out
     assert "toppra" in out and "ratio" in out and "with the robot file's friction" in out
+
+
+def test_a_robot_with_coulomb_and_viscous_friction(robots):
+    # the PRRR test robot: Coulomb friction on every joint, viscous too; the NLP, checked by the robot's
+    # own inverse dynamics (exact Coulomb, its one-sided value at rest) and the CVODES replay
+    prrr = robots["prrr_standard"]
+    lo, hi = prrr.qlim[:, 0], prrr.qlim[:, 1]
+    Q = np.array([lo + f * (hi - lo) for f in (0.3, 0.45, 0.6, 0.7)])
+    res = time_optimal_path(prrr, Q, {"torque": [150, 30, 30, 30], "speed": 2.0}, grid=101)
+    assert res.method == "nlp" and res.success and "Coulomb" in res.friction and "viscous" in res.friction
+    assert res.violations["torque"].ok and res.resim.ok

@@ -61,6 +61,8 @@ PATH_METHODS = ("auto", "reachability", "nlp")
 DISCRETIZATIONS = ("interpolation", "collocation")
 EXTRA = ("acceleration", "jerk", "tool_speed", "tool_acceleration")
 FNAME = "time_optimal_path"
+#: the smooth Coulomb width [rad/s or m/s] of the re-simulation (CVODES needs a smooth right-hand side)
+COULOMB_EPS = 1e-4
 
 
 class PathInfeasibleError(LimitError):
@@ -464,7 +466,7 @@ def _phases(path, s, t):
 def sample_intervals(res: TimeOptimalPath, per_interval: int):
     """Samples of the answer at per_interval + 1 times across each interval, both ends included with
     the interval's own sdd (a grid point appears twice: the torque may jump there): (t, s, sd, q, qd,
-    qdd), the end of each interval evaluated just before it (a corner's incoming side)."""
+    qdd, dq), the end of each interval evaluated just before it (a corner's incoming side)."""
     K = len(res.t)
     frac = np.linspace(0.0, 1.0, per_interval + 1)
     h = np.diff(res.t)
@@ -477,7 +479,15 @@ def sample_intervals(res: TimeOptimalPath, per_interval: int):
     s = np.minimum(s, res.s[i + 1] - 1e-9 * ds)
     sd = np.maximum(res.sd[i] + u * tau, 0.0)
     q, dq, ddq = res.path.evaluate(s)
-    return tt, s, sd, q, dq * sd[:, None], dq * u[:, None] + ddq * (sd ** 2)[:, None]
+    return tt, s, sd, q, dq * sd[:, None], dq * u[:, None] + ddq * (sd ** 2)[:, None], dq
+
+
+def _torques(robot, sd, q, qd, qdd, dq):
+    """inverse_dynamics at the samples; where the path is at rest (sd = 0) its one-sided limit, the
+    friction of the direction the motion leaves or arrives in (the exact Coulomb term is 0 at rest)."""
+    rest = sd <= 0
+    qd_eval = np.where(rest[:, None], dq * 1e-12, qd)
+    return robot.inverse_dynamics(q, qd_eval, qdd)
 
 
 def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int = 8, resim_per_interval: int = 4):
@@ -485,8 +495,8 @@ def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int 
     sampled in time (torques from the robot's inverse_dynamics), and the CVODES replay of the torques
     at resim_per_interval + 1 points across every interval, linear between them (the one-sided
     values at each grid point, where the torque may jump)."""
-    tf, s, sd, q, qd, qdd = sample_intervals(res, per_interval)
-    tau = robot.inverse_dynamics(q, qd, qdd)
+    tf, s, sd, q, qd, qdd, dq = sample_intervals(res, per_interval)
+    tau = _torques(robot, sd, q, qd, qdd, dq)
     where = f"{per_interval + 1} samples across each interval, in time"
     lim = res.limits
     viol = violations_at(robot, lim.joint, tf, q, qd, tau, [], where)
@@ -502,10 +512,10 @@ def fine_check(robot, res: TimeOptimalPath, resim_tol: float, per_interval: int 
         k = int(np.argmax(v))
         viol["tool speed"] = Violation("tool speed limit", max(float(v[k] - lim.tool_speed), 0.0), "m/s", None,
                                        "the tool point", float(tf[k]), float(v[k]), lim.tool_speed, where)
-    fd = plant.forward_dynamics(robot, 1e-3) if plant.has_coulomb(robot) else robot.functions["forward_dynamics"]
-    tr, _s, _sd, qr, qdr, qddr = sample_intervals(res, resim_per_interval)
+    fd = plant.forward_dynamics(robot, COULOMB_EPS) if plant.has_coulomb(robot) else robot.functions["forward_dynamics"]
+    tr, _s, sdr, qr, qdr, qddr, dqr = sample_intervals(res, resim_per_interval)
     try:
-        resim = resimulate(robot, fd, lim.joint, tr, qr, qdr, robot.inverse_dynamics(qr, qdr, qddr), "linear", [],
+        resim = resimulate(robot, fd, lim.joint, tr, qr, qdr, _torques(robot, sdr, qr, qdr, qddr, dqr), "linear", [],
                            resim_tol, 2)
     except RuntimeError:
         resim = None
