@@ -52,3 +52,7 @@ class RobotLike(Protocol):
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
         """(n,) or (N, n): tau = M qdd + C qd + G + F."""
+
+    def time_optimal_path(self, path, limits=None, grid=None, **options):
+        """The fastest timing of a given path (scara_sym.optimize.time_optimal_path on this robot):
+        what cartesian_line and via_points call for duration="min"."""
