@@ -8,6 +8,7 @@
     scara-sym bench [ARGS...]           the benchmark (scara_sym.bench), ARGS passed through
     scara-sym bench-sim [ARGS...]       the closed-loop simulation benchmark (scara_sym.bench_sim)
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
+    scara-sym bench-topp [ARGS...]      minimum time along a path against TOPP-RA (scara_sym.bench.topp)
     scara-sym notebooks [ARGS...]       regenerate the notebooks' stored outputs (scara_sym.notebooks)
     scara-sym study STUDY.toml -o DIR   a design study (scara_sym.study); --workers N, --scheduler ADDR, --resume
     scara-sym bench-study [ARGS...]     designs per second of a study, serially and on Dask (scara_sym.study.bench)
@@ -123,7 +124,7 @@ def cmd_study(args) -> int:
 
 #: commands whose arguments all go to another module's main(argv)
 PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
-                "bench-study": "study.bench"}
+                "bench-topp": "bench.topp", "bench-study": "study.bench"}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
@@ -207,6 +208,8 @@ def build_parser() -> argparse.ArgumentParser:
                                                      "their outputs (`scara-sym notebooks --help`)")
     sub.add_parser("bench-opt", add_help=False, help="solve times of minimum-time trajectory optimisation for N = 50, "
                                                      "100, 200 (`scara-sym bench-opt --help`)")
+    sub.add_parser("bench-topp", add_help=False, help="minimum time along a fixed path against TOPP-RA (toppra): "
+                                                      "durations and solve times (`scara-sym bench-topp --help`)")
     sub.add_parser("bench-study", add_help=False, help="designs per second of a study, serially and on 1 and 2 local "
                                                        "Dask workers (`scara-sym bench-study --help`)")
     sub.add_parser("bench-sim", add_help=False, help="time 5 s of closed-loop PD at 1 ms against a Pinocchio loop "
