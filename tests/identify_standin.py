@@ -4,31 +4,11 @@ parametric inverse dynamics (tau is linear in pi: Y = d tau / d pi). Removed onc
 `regressor` is merged."""
 from __future__ import annotations
 
-import sys
-import types
-from dataclasses import dataclass
-
 import casadi as ca
 import numpy as np
 
-from scara_sym.errors import RobotFileError
-from scara_sym.spec import LINK_PARAMS
 
-STD = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz", "Ia", "Fv", "Fc", "Fo")
-
-
-def standard_parameters(spec):
-    out = []
-    for j in spec.joints:
-        m, c = j.mass, np.array(j.com)
-        xx, yy, zz, xy, yz, xz = j.inertia
-        Ic = np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
-        Io = Ic + m * (c @ c * np.eye(3) - np.outer(c, c))
-        G = j.motor.G
-        Tp, Tn = j.motor.Tc
-        out += [m, *(m * c), Io[0, 0], Io[0, 1], Io[0, 2], Io[1, 1], Io[1, 2], Io[2, 2], G ** 2 * j.motor.Jm,
-                G ** 2 * j.motor.B, abs(G) * (Tp - Tn) / 2, abs(G) * (Tp + Tn) / 2]
-    return np.array(out)
+from scara_sym.parameters import BaseParameters, STANDARD_PARAMS as STD, standard_parameters, spec_from_standard
 
 
 def _p_of_pi(spec, pi, G):
@@ -47,25 +27,6 @@ def _p_of_pi(spec, pi, G):
                 b[11] / g ** 2, (b[12] + b[13]) / abs(g), (b[13] - b[12]) / abs(g)]
     out += list(spec.gravity)
     return out
-
-
-def spec_from_standard(spec, pi):
-    pi = np.asarray(pi, dtype=float)
-    G = [j.motor.G for j in spec.joints]
-    for i, j in enumerate(spec.joints):
-        if not pi[14 * i] > 0:
-            raise RobotFileError(f"spec_from_standard: m{i + 1} = {pi[14 * i]} must be > 0 (joint {i + 1})")
-    return spec.with_params(_p_of_pi(spec, pi, G), context="spec_from_standard")
-
-
-@dataclass(frozen=True)
-class BaseParameters:
-    names: tuple
-    expressions: tuple
-    latex: tuple
-    matrix: np.ndarray
-    standard_names: tuple
-    identifiable: np.ndarray
 
 
 class StandIn:
@@ -143,15 +104,3 @@ class StandIn:
 
     def with_payload(self, *a, **k):
         return StandIn(self._r.with_payload(*a, **k))
-
-
-def install_parameters_module():
-    """Until scara_sym/parameters.py is merged: a module of that name with the two functions."""
-    try:
-        import scara_sym.parameters  # noqa: F401
-    except ImportError:
-        mod = types.ModuleType("scara_sym.parameters")
-        mod.standard_parameters = standard_parameters
-        mod.spec_from_standard = spec_from_standard
-        mod.BaseParameters = BaseParameters
-        sys.modules["scara_sym.parameters"] = mod

@@ -16,8 +16,13 @@ more on each derivative. Why this one:
 - second-order sections (`sos`) are numerically safe at low cutoffs relative to the sample rate,
   where the transfer-function form loses precision.
 
-The default cutoff is a fifth of the Nyquist frequency (rate / 10), at most 20 Hz: far above the
-excitation's band for the defaults of scara_sym.identify.excitation, well below the noise.
+The default cutoff follows the positions' own band: ten times the frequency below which 99.9 % of
+the power of the detrended positions lies (the largest over the joints; FFT of q minus the line
+through its end points, which removes most of the leakage of a log that is not periodic), clipped
+to [0.5 Hz, rate / 10]. Differentiating twice amplifies noise as f^2 and the noise passing the filter
+grows as fc^(5/2) in qdd, so a cutoff far above the motion's band only adds noise: for the 0.1-0.5 Hz
+excitation of scara_sym.identify.excitation it is 4-5 Hz; with noise in qdd, least squares is biased
+(errors in variables) toward smaller inertias, which a low cutoff keeps negligible.
 Padding is odd (scipy's default), which continues a log that starts and ends at rest smoothly.
 """
 from __future__ import annotations
@@ -28,15 +33,35 @@ from scipy import signal
 from ..checks import positive_number
 from ..errors import InputError
 
-__all__ = ["default_cutoff", "lowpass", "joint_derivatives", "ORDER"]
+__all__ = ["default_cutoff", "lowpass", "joint_derivatives", "ORDER", "BAND_FACTOR", "BAND_POWER"]
 
 #: the Butterworth filter's order (each pass; forward-backward doubles the attenuation)
 ORDER = 4
 
 
-def default_cutoff(rate: float) -> float:
-    """The default cutoff [Hz] for a sample rate [Hz]: min(rate / 10, 20)."""
-    return min(rate / 10.0, 20.0)
+#: the default cutoff is BAND_FACTOR times the frequency holding BAND_POWER of the positions' power
+BAND_FACTOR = 10.0
+BAND_POWER = 0.999
+
+
+def default_cutoff(rate: float, q=None) -> float:
+    """The default cutoff [Hz] for positions q (N, n) at a sample rate [Hz] (see the module docstring);
+    rate / 10 without q."""
+    top = rate / 10.0
+    if q is None:
+        return top
+    q = np.asarray(q, dtype=float).reshape(len(q), -1)
+    N = q.shape[0]
+    ramp = np.linspace(0.0, 1.0, N)[:, None]
+    x = q - (q[:1] + ramp * (q[-1:] - q[:1]))
+    P = np.abs(np.fft.rfft(x, axis=0)) ** 2
+    f = np.fft.rfftfreq(N, 1.0 / rate)
+    band = 0.0
+    for j in range(P.shape[1]):
+        c = np.cumsum(P[1:, j])
+        if c.size and c[-1] > 0:
+            band = max(band, float(f[1 + np.searchsorted(c, BAND_POWER * c[-1])]))
+    return float(np.clip(BAND_FACTOR * band, min(0.5, top), top))
 
 
 def lowpass(x, rate: float, cutoff: float) -> np.ndarray:
@@ -59,7 +84,7 @@ def joint_derivatives(t, q, cutoff: float | None = None, qd=None) -> tuple[np.nd
     t = np.asarray(t, dtype=float)
     h = float(np.median(np.diff(t)))
     rate = 1.0 / h
-    fc = default_cutoff(rate) if cutoff is None else positive_number(cutoff, "cutoff", "joint_derivatives")
+    fc = default_cutoff(rate, q if qd is None else qd) if cutoff is None else positive_number(cutoff, "cutoff", "joint_derivatives")
     qf = lowpass(q, rate, fc)
     if qd is None:
         v = lowpass(np.gradient(qf, h, axis=0), rate, fc)
