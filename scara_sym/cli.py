@@ -9,6 +9,11 @@
     scara-sym bench-sim [ARGS...]       the closed-loop simulation benchmark (scara_sym.bench_sim)
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
     scara-sym notebooks [ARGS...]       regenerate the notebooks' stored outputs (scara_sym.notebooks)
+    scara-sym excite ROBOT.toml -o excitation.csv [--duration S] [--harmonics K] [--rate HZ]
+                                        an optimised excitation trajectory for identification (and a plot)
+    scara-sym identify ROBOT.toml DATA.csv -o IDENTIFIED.toml [--validate OTHER.csv] [--report DIR]
+                                        identify the dynamic parameters from a log (scara_sym.identify)
+    scara-sym bench-identify [ARGS...]  the regressor against Pinocchio's, and a whole identification
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
 "scara-sym: error: <message>" on stderr with exit status 2, without a traceback.
@@ -113,8 +118,56 @@ def cmd_demo(args) -> int:
     return 0
 
 
+def _refuse_overwrite(path: Path, force: bool) -> None:
+    if path.exists() and not force:
+        raise ScaraSymError(f"{path} exists; pass --force to replace it (scara-sym does not replace a file it may "
+                            f"not have written)")
+
+
+def cmd_excite(args) -> int:
+    from .identify import design_excitation, write_log
+    from .plots import plot_joint_trajectory
+    from .robot import load
+
+    out = Path(args.out)
+    plot = out.with_suffix(".png")
+    for path in (out, plot):
+        _refuse_overwrite(path, args.force)
+    robot = load(args.robot)
+    exc = design_excitation(robot, duration=args.duration, harmonics=args.harmonics, rate=args.rate,
+                            progress=lambda msg: print(f"  [excite] {msg}", file=sys.stderr, flush=True))
+    write_log(out, exc.t, exc.q, exc.qd, exc.qdd)
+    plot_joint_trajectory(exc.t, exc.q, exc.qd, exc.qdd, robot, plot, title="Excitation trajectory")
+    print(exc.summary())
+    print(f"wrote {out} (t, q, qd, qdd: {exc.t.shape[0]} samples at {args.rate:g} Hz) and {plot}")
+    return 0
+
+
+def cmd_identify(args) -> int:
+    from .identify import identify, report_text, write_report
+    from .robot import load
+
+    out = Path(args.out)
+    _refuse_overwrite(out, args.force)
+    robot = load(args.robot)
+    ident = identify(robot, args.data, validate=args.validate, cutoff=args.cutoff,
+                     progress=lambda msg: print(f"  [identify] {msg}", file=sys.stderr, flush=True))
+    text = report_text(ident)
+    ident.write(out)
+    written = [out]
+    if args.report is not None:
+        from .plots.identify import plot_identification
+
+        written += write_report(ident, args.report)
+        written.append(plot_identification(ident, Path(args.report) / "torques.png"))
+    print(text, end="")
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
 #: commands whose arguments all go to another module's main(argv)
-PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks"}
+PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
+                "bench-identify": "bench.identify"}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
@@ -175,6 +228,37 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--out", metavar="DIR", default="demo_out", help="folder for the plots (default: ./demo_out)")
     p.set_defaults(func=cmd_demo)
 
+    p = sub.add_parser("excite", help="design an excitation trajectory for parameter identification",
+                       description="Design a finite Fourier series per joint, at rest at both ends, optimised by IPOPT "
+                                   "for the condition number of the stacked base regressor under the robot file's joint, "
+                                   "speed and motor-torque limits; write t, q, qd, qdd as CSV for the robot's controller "
+                                   "and a plot (the CSV's name with .png). Prints the condition number beside that of a "
+                                   "random Fourier series.")
+    p.add_argument("robot", metavar="ROBOT.toml", help="robot file, generated folder or shipped robot name")
+    p.add_argument("-o", "--out", metavar="CSV", required=True, help="the excitation trajectory to write")
+    p.add_argument("--duration", type=float, default=10.0, metavar="S", help="duration = one period [s] (default 10)")
+    p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
+    p.add_argument("--rate", type=float, default=500.0, metavar="HZ", help="sample rate of the CSV [Hz] (default 500)")
+    p.add_argument("--force", action="store_true", help="replace existing output files")
+    p.set_defaults(func=cmd_excite)
+
+    p = sub.add_parser("identify", help="identify a robot's dynamic parameters from logged data",
+                       description="Estimate the base parameters from a log (columns t, q1..qn, tau1..taun; optional "
+                                   "qd, qdd), by weighted least squares, make them physically consistent with the robot "
+                                   "file as prior, and write the identified robot as a complete robot file. Prints the "
+                                   "table of base parameters and the torque errors.")
+    p.add_argument("robot", metavar="ROBOT.toml", help="robot file, generated folder or shipped robot name")
+    p.add_argument("data", metavar="DATA.csv", help="the log to identify from")
+    p.add_argument("-o", "--out", metavar="IDENTIFIED.toml", required=True, help="the robot file to write")
+    p.add_argument("--validate", metavar="OTHER.csv", help="a second log to check the predictions on")
+    p.add_argument("--report", metavar="DIR", help="write report.txt, base_parameters.csv and torques.png into DIR")
+    p.add_argument("--cutoff", type=float, metavar="HZ", help="low-pass cutoff for the derivatives (default: from "
+                                                              "the positions' band)")
+    p.add_argument("--force", action="store_true", help="replace an existing output file")
+    p.set_defaults(func=cmd_identify)
+
+    sub.add_parser("bench-identify", add_help=False, help="time the regressor against Pinocchio's and a whole "
+                                                          "identification (`scara-sym bench-identify --help`)")
     sub.add_parser("bench", add_help=False, help="time the generated Functions (arguments go to the benchmark; "
                                                  "`scara-sym bench --help` for its options)")
     sub.add_parser("notebooks", add_help=False, help="execute the notebooks from notebooks/src and store them with "

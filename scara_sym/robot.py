@@ -314,6 +314,23 @@ class Robot:
 
         return optimal_trajectory(self, q0, q1, objective=objective, T=T, N=N, **options)
 
+    # -- identification ---------------------------------------------------------------------------
+    def excitation(self, duration: float = 10.0, harmonics: int = 5, rate: float = 500.0, **options):
+        """An excitation trajectory for parameter identification: a Fourier series per joint, at rest at
+        both ends, optimised by IPOPT for the condition number of the stacked base regressor within the
+        robot file's limits (scara_sym.identify.design_excitation): an Excitation (t, q, qd, qdd, cond)."""
+        from .identify import design_excitation
+
+        return design_excitation(self, duration=duration, harmonics=harmonics, rate=rate, **options)
+
+    def identify(self, data, validate=None, **options):
+        """This robot's dynamic parameters identified from a log (a CSV path or a LogData), with this
+        robot as the prior (scara_sym.identify.identify): an Identification (estimate, consistent, spec,
+        errors; `.write(path)` writes the identified robot file)."""
+        from .identify import identify
+
+        return identify(self, data, validate=validate, **options)
+
     # -- inverse kinematics -----------------------------------------------------------------------
     @property
     def has_closed_form_ik(self) -> bool:
