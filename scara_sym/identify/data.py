@@ -162,8 +162,8 @@ def read_log(path, robot, text: str | None = None) -> LogData:
     bad = np.flatnonzero(~(dt > 0))
     if bad.size:
         s = int(bad[0]) + 1
-        raise DataFileError(f"{src}, line {lines[s]}, column 't': t = {t[s]!r} is not greater than the previous "
-                            f"sample's t = {t[s - 1]!r} (line {lines[s - 1]}): time must increase")
+        raise DataFileError(f"{src}, line {lines[s]}, column 't': t = {float(t[s])!r} is not greater than the previous "
+                            f"sample's t = {float(t[s - 1])!r} (line {lines[s - 1]}): time must increase")
     h = float(np.median(dt))
     dev = np.abs(dt - h) / h
     bad = np.flatnonzero(dev > RATE_RTOL)
