@@ -13,10 +13,13 @@ and t = T: sum_k k a_jk = 0, sum_k k^2 b_jk = 0; the series is periodic, so q(T)
 The coefficients are chosen by IPOPT (through CasADi) to make the stacked base regressor
 W = [Y_b(q(t_s), qd(t_s), qdd(t_s)) D]_s well conditioned, where D scales W's columns to unit norm
 on the random start (so the objective does not depend on the parameters' units). The objective is
-the smooth surrogate of cond(W)^2 = lambda_max / lambda_min of A = W^T W,
+the smooth surrogate of log cond(W)^2 = log(lambda_max / lambda_min) of A = W^T W,
 
-    f = log tr(A) + log tr(A^-1)    (>= log cond(W)^2, equality-tight up to a factor b^2; smooth where
-                                     A is regular, and invariant to scaling W),
+    f = (log tr(A^p) + log tr(A^-p)) / p,   p = SURROGATE_P = 8,
+
+(tr A^p = ||A^(p/2)||_F^2 by repeated squaring, A^-1 by CasADi's linear solve): an upper bound of
+log cond(W)^2, tight to log b^(2/p) (b base parameters), smooth where A is regular, invariant to
+scaling W; p = 1 would be the cruder tr(A) tr(A^-1) bound, which IPOPT lowers without lowering cond.
 
 subject to, at the constraint samples, the joint limits q_lo <= q <= q_hi, the speed limits
 |qd| <= max_speed / |G| and the motor torque limits |ID(q, qd, qdd)| <= peak_torque |G| of the robot
@@ -25,6 +28,12 @@ tracking controller needs some reserve), and optional keep-out cylinders of the 
 (scara_sym.optimize.KeepOut). The random start is a feasible series with random coefficients
 (amplitudes ~ 1/k), its cond reported beside the optimised one (`cond_random`). Every limit is
 checked afterwards on the output samples (`violations`).
+
+IPOPT's iterates are not all feasible: the result is the iterate with the lowest objective among
+those within FEASIBLE_RTOL of every (margin-scaled) constraint, the random start included, so the
+result never conditions worse (at the objective's samples) than the start. Keep-out cylinders are
+imposed with their radius KEEP_OUT_MARGIN (1 %) larger. The random start does not avoid them: IPOPT
+moves it out.
 """
 from __future__ import annotations
 
@@ -41,7 +50,15 @@ from ..optimize.checks import violations_at
 from ..optimize.problem import Limits, keep_out_zones
 from .regression import base_functions, stacked
 
-__all__ = ["Excitation", "fourier", "design_excitation", "condition_number"]
+__all__ = ["Excitation", "fourier", "design_excitation", "condition_number", "FEASIBLE_RTOL", "KEEP_OUT_MARGIN"]
+
+#: the order p of the surrogate (a power of 2): f = (log tr A^p + log tr A^-p) / p >= log cond(W)^2
+SURROGATE_P = 8
+#: an IPOPT iterate counts as feasible (a candidate for the result) within this relative violation of the
+#: margin-scaled limits (the margin leaves far more room than that to the robot file's limits)
+FEASIBLE_RTOL = 1e-4
+#: keep-out cylinders are imposed with their radius enlarged by this fraction (room for FEASIBLE_RTOL)
+KEEP_OUT_MARGIN = 0.01
 
 
 @dataclass(frozen=True)
@@ -181,7 +198,7 @@ class _Progress(ca.Callback):
         g = np.array(arg[names.index("g")]).ravel()
         scale = np.maximum(1.0, np.abs(np.where(np.isfinite(self.ubg), self.ubg, 0.0)))
         viol = np.max(np.maximum(self.lbg - g, g - self.ubg) / scale, initial=0.0)
-        if viol <= 1e-9 and f < self.best[0]:
+        if viol <= FEASIBLE_RTOL and f < self.best[0]:
             self.best = (f, np.array(arg[names.index("x")]).ravel())
         if self.report is not None and self.k % self.every == 0:
             self.report(f"iteration {self.k}: cond estimate <= {math.exp(f / 2):.4g}")
@@ -255,7 +272,10 @@ def design_excitation(robot, duration: float = 10.0, harmonics: int = 5, rate: f
     b = W0.shape[1]
     W = ca.vertcat(*[out[:, s * b:(s + 1) * b] for s in range(Ns)]) @ ca.diag(ca.DM(D))
     A = ca.mtimes(W.T, W)
-    f = ca.log(ca.trace(A)) + ca.log(ca.trace(ca.solve(A, ca.DM.eye(b))))
+    Ap, Bp = A, ca.solve(A, ca.DM.eye(b))  # A and A^-1, then squared to A^(P/2), A^(-P/2)
+    for _ in range(int(round(math.log2(SURROGATE_P))) - 1):
+        Ap, Bp = ca.mtimes(Ap, Ap), ca.mtimes(Bp, Bp)
+    f = (ca.log(ca.sumsqr(Ap)) + ca.log(ca.sumsqr(Bp))) / SURROGATE_P
 
     k = np.arange(1, K + 1, dtype=float)
     g, lbg, ubg = [], [], []
@@ -285,7 +305,7 @@ def design_excitation(robot, duration: float = 10.0, harmonics: int = 5, rate: f
         px, py = P[0, 3::4], P[1, 3::4]
         for z in zones:
             g.append(((px - z.center[0]) ** 2 + (py - z.center[1]) ** 2).T)
-            lbg.append(np.full(Nc, z.radius ** 2))
+            lbg.append(np.full(Nc, (z.radius * (1 + KEEP_OUT_MARGIN)) ** 2))
             ubg.append(np.full(Nc, np.inf))
     G = ca.vertcat(*g)
     x0 = np.concatenate([q0r, ar.reshape(-1), br.reshape(-1)])
