@@ -52,7 +52,7 @@ def measure(true, t, q, qd, qdd, rng):
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory):
     nominal = regressor_robot(scara_sym.load())
-    exc = I.design_excitation(nominal, duration=8.0, harmonics=4, rate=250.0, max_iter=25)
+    exc = I.design_excitation(nominal, duration=8.0, harmonics=4, rate=250.0, max_iter=15)
     true = perturbed_truth(scara_sym.load())
     rng = np.random.default_rng(7)
     d = tmp_path_factory.mktemp("identify")
@@ -60,10 +60,10 @@ def setup(tmp_path_factory):
     I.write_log(d / "data.csv", exc.t, qm, tau=taum)
     # validation: another trajectory (the random start, other coefficients)
     qv, qdv, qddv = I.fourier(exc.t, *exc.random, exc.base_frequency)
-    qvm, tauvm, _, tauv_true = measure(true, exc.t, qv, qdv, qddv, rng)
+    qvm, tauvm, sigma_val, tauv_true = measure(true, exc.t, qv, qdv, qddv, rng)
     I.write_log(d / "val.csv", exc.t, qvm, tau=tauvm)
     ident = I.identify(nominal, d / "data.csv", validate=d / "val.csv")
-    return dict(nominal=nominal, true=true, exc=exc, ident=ident, sigma=sigma, folder=d,
+    return dict(nominal=nominal, true=true, exc=exc, ident=ident, sigma=sigma, sigma_val=sigma_val, folder=d,
                 val=(qv, qdv, qddv, tauv_true))
 
 
@@ -81,15 +81,16 @@ def test_recovers_the_true_base_parameters_within_3_std(setup):
 
 def test_validation_error_is_the_noise_level(setup):
     ident = setup["ident"]
+    sigma = setup["sigma_val"]  # the noise added to the validation log's torques
     rms, rel = ident.errors["validation"]["consistent"]
-    assert np.all(rms < 1.2 * setup["sigma"]) and np.all(rms > 0.8 * setup["sigma"]), (rms, setup["sigma"])
+    assert np.all(rms < 1.2 * sigma) and np.all(rms > 0.8 * sigma), (rms, sigma)
     nominal_rms, _ = ident.errors["validation"]["nominal"]
-    assert np.all(nominal_rms > 3 * setup["sigma"])
+    assert np.all(nominal_rms > 3 * sigma)
     # against the true robot's noise-free torques, the identified robot is far better than the noise
     q, qd, qdd, tau_true = setup["val"]
     identified = setup["nominal"].with_params(list(ident.spec.params()))
     err = identified.inverse_dynamics(q, qd, qdd) - tau_true
-    assert np.all(np.sqrt(np.mean(err ** 2, axis=0)) < 0.3 * setup["sigma"])
+    assert np.all(np.sqrt(np.mean(err ** 2, axis=0)) < 0.3 * sigma)
 
 
 def test_identified_spec_is_physical_and_round_trips(setup, tmp_path):
@@ -171,3 +172,15 @@ def test_report_and_plot(setup, tmp_path):
     assert all(p.stat().st_size > 0 for p in [*paths, png])
     rows = (tmp_path / "rep" / "base_parameters.csv").read_text().splitlines()
     assert len(rows) == 1 + len(ident.estimate.names)
+
+
+def test_excitation_keeps_out_of_a_zone_the_random_start_crosses(setup):
+    robot = setup["nominal"]
+    args = dict(duration=6.0, harmonics=3, rate=100.0)
+    start = I.design_excitation(robot, max_iter=0, **args)  # the random start, unoptimised
+    P0 = robot.fk(I.fourier(start.t, *start.random, start.base_frequency)[0])[:, :2, 3]
+    (cx, cy), r = P0[len(P0) // 3], 0.03  # a zone on the start's path
+    exc = I.design_excitation(robot, max_iter=15, keep_out=[(cx, cy, r)], **args)
+    assert np.allclose(exc.random[1], start.random[1])  # the same start
+    P = robot.fk(exc.q)[:, :2, 3]
+    assert np.hypot(P[:, 0] - cx, P[:, 1] - cy).min() >= r and exc.violations["keep-out"].amount == 0
