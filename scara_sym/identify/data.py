@@ -137,18 +137,23 @@ def read_log(path, robot, text: str | None = None) -> LogData:
     cols = {"t": [seen["t"]], "q": find("q", True), "tau": find("tau", True), "qd": find("qd", False),
             "qdd": find("qdd", False)}
     used = sorted({k for v in cols.values() if v for k in v})
-    data = np.empty((len(numbered) - 1, len(header)))
-    lines = np.array([ln for ln, _ in numbered[1:]], dtype=int)
-    for s, (ln, r) in enumerate(numbered[1:]):
+    body = numbered[1:]
+    lines = np.array([ln for ln, _ in body], dtype=int)
+    for ln, r in body:
         if len(r) != len(header):
             raise DataFileError(f"{src}, line {ln}: {len(r)} fields, but the header (line {hline}) names "
                                 f"{len(header)} columns")
-        for k in used:
-            field = r[k].strip()
-            try:
-                data[s, k] = float(field)
-            except ValueError:
-                raise DataFileError(f"{src}, line {ln}, column {header[k]!r}: {field!r} is not a number") from None
+    data = np.full((len(body), len(header)), np.nan)
+    try:  # all at once; field by field only to find a bad one
+        data[:, used] = np.array([[r[k] for k in used] for _, r in body], dtype=float).reshape(len(body), len(used))
+    except ValueError:
+        for s, (ln, r) in enumerate(body):
+            for k in used:
+                field = r[k].strip()
+                try:
+                    data[s, k] = float(field)
+                except ValueError:
+                    raise DataFileError(f"{src}, line {ln}, column {header[k]!r}: {field!r} is not a number") from None
     N = data.shape[0]
     if N < MIN_SAMPLES:
         raise DataFileError(f"{src}: {N} samples; at least {MIN_SAMPLES} are needed")
