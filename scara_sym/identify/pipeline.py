@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import InputError
 from .consistent import PRIOR_WEIGHT, Consistent, consistent_parameters
 from .data import LogData, read_log
-from .derivatives import joint_derivatives
+from .derivatives import default_cutoff, joint_derivatives
 from .estimate import Estimate, least_squares
 from .regression import require_regressor
 from .robotfile import write_robot_file
@@ -51,8 +51,6 @@ def prepare(log: LogData, cutoff: float | None = None) -> Prepared:
     """qd, qdd of a log: the logged ones when it has both, else estimated (joint_derivatives)."""
     if log.qd is not None and log.qdd is not None:
         return Prepared(log.t, log.q, log.qd, log.qdd, log.tau, log.source, None, "measured")
-    from .derivatives import default_cutoff
-
     fc = default_cutoff(log.rate, log.q if log.qd is None else log.qd) if cutoff is None else float(cutoff)
     q, qd, qdd = joint_derivatives(log.t, log.q, fc, qd=log.qd)
     return Prepared(log.t, q, qd, qdd, log.tau, log.source, fc, "estimated" if log.qd is None else "qdd estimated")
