@@ -56,7 +56,7 @@ FLOAT_RTOL = 1e-10
 class BaseSet:
     """The base parameters of one robot.
 
-    kept: indices of the standard parameters kept (Y_b = Y[:, kept]), in preference order;
+    kept: indices of the standard parameters kept (Y_b = Y[:, kept]), ascending (joint by joint);
     names, expressions (sympy, in the standard symbols and the geometry symbols), matrix
     (b x 14 n, sympy entries in the geometry symbols); exact: found and verified in exact
     arithmetic (False: the float route); gravity: whether a coefficient depends on gravity."""
@@ -68,6 +68,7 @@ class BaseSet:
     expressions: list[sp.Expr]
     exact: bool
     gravity: bool
+    latex: list[str]
 
     @property
     def count(self) -> int:
@@ -154,7 +155,7 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
     scale = np.abs(W).max(axis=0, initial=0.0)
     Ws = W / np.where(scale > 0, scale, 1.0)  # each column to unit size: the rank test is scale free
     n = len(vectors) // len(STANDARD_PARAMS)
-    kept = _greedy(Ws, preference_order(n, subset), RANK_RTOL)
+    kept = sorted(_greedy(Ws, preference_order(n, subset), RANK_RTOL))  # chosen by preference, listed by joint
     dependent = [k for k in range(len(vectors)) if k not in kept and vectors[k] and (subset is None or k in subset)]
     progress(f"base parameters: {len(kept)} of {len(vectors)} standard parameters independent (chosen numerically)")
     exact = tr.domain == sp.QQ
@@ -175,8 +176,12 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
     expressions = [sp.Add(*[matrix[row, c] * standard[c] for c in range(len(vectors)) if matrix[row, c] != 0])
                    for row in range(len(kept))]
     uses_gravity = any(s in e.free_symbols for e in matrix for s in gens[:n_grav])
+    symbols = {s: standard_latex(s.name) for s in standard}
+    symbols.update({s: f"{s.name[0]}_{{{s.name[1:]}}}" for s in gens[n_grav:]})
+    symbols.update({s: f"g_{{{s.name[1:]}}}" for s in gens[:n_grav]})
+    latex = [sp.latex(e, symbol_names=symbols) for e in expressions]
     return BaseSet(kept=kept, names=names, standard=standard, matrix=matrix, expressions=expressions,
-                   exact=exact, gravity=uses_gravity)
+                   exact=exact, gravity=uses_gravity, latex=latex)
 
 
 def _pick_rows(W: np.ndarray, kept: list[int], cost: list[int]) -> list[int]:
@@ -273,3 +278,46 @@ def _number(x: float) -> sp.Expr:
     """A float coefficient to 12 significant digits (its round-off shown as nothing): 1.0 -> 1."""
     r = float(f"{x:.12g}")
     return sp.Integer(int(r)) if r == int(r) else sp.Float(r, 12)
+
+
+def standard_latex(name: str) -> str:
+    """LaTeX of a standard parameter's name: "Izz1" -> I_{zz1}, "mx2" -> m_{x2}, "m1" -> m_{1}, "Fv3" -> F_{v3}."""
+    for prefix in ("I", "F", "m"):
+        if name.startswith(prefix):
+            return f"{prefix}_{{{name[len(prefix):]}}}"
+    return name
+
+
+def base_latex(name: str) -> str:
+    """LaTeX of a base parameter's name: "Izz1R" -> I_{zz1}^{R}."""
+    return standard_latex(name[:-1]) + "^{R}" if name.endswith("R") else standard_latex(name)
+
+
+def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_values) -> str:
+    """BASE_PARAMETERS of a generated module: names, expressions, LaTeX, the kept columns, the matrix at
+    the robot's geometry and gravity, whether it is exact, and the gravity pattern it holds for."""
+    values = {**{s: sp.Float(float(v), 17) for s, v in geometry.items()},
+              **{s: sp.Float(float(v), 17) for s, v in zip(gravity_symbols, gravity_values)}}
+    matrix = [{c: float(sp.N(e.xreplace(values), 17)) for c, e in enumerate(base.matrix.row(r)) if e != 0}
+              for r in range(base.count)]
+    lines = ["\n\n#: the base parameters (derive/base_parameters.py): pi_b = matrix @ pi, tau = Y pi = Yb pi_b with",
+             "#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity; valid for gravity whose zero",
+             "#: components are those of gravity_pattern False; exact: regrouping found in exact arithmetic",
+             "BASE_PARAMETERS = {",
+             f"    'names': {tuple(base.names)!r},",
+             "    'expressions': (",
+             *[f"        {str(e)!r}," for e in base.expressions],
+             "    ),",
+             "    'latex': (",
+             *[f"        {t!r}," for t in base.latex],
+             "    ),",
+             f"    'kept': {tuple(base.kept)!r},",
+             "    'matrix': (  # per base parameter: {column of pi: coefficient}, the other entries zero",
+             *[f"        {row!r}," for row in matrix],
+             "    ),",
+             f"    'exact': {base.exact!r},",
+             f"    'gravity_pattern': {tuple(float(v) != 0.0 for v in gravity_values)!r},",
+             f"    'gravity_dependent': {base.gravity!r},",
+             f"    'geometry': {tuple((s.name, float(v)) for s, v in sorted(geometry.items(), key=lambda kv: kv[0].name))!r},",
+             "}\n"]
+    return "\n".join(lines)

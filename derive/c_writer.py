@@ -85,11 +85,11 @@ def _purpose(row) -> str:
     return row.summary() + (f"; {row.note}" if row.note else "") + "."
 
 
-def _arg_text(arg, name: str, spec) -> str:
+def _arg_text(arg, name: str, spec, n_base: int | None = None) -> str:
     """An argument's meaning, layout (matrices: column-major) and units, for one Function argument `name`."""
     units = arg.units(spec)
     text = arg.doc + (f" ({units})" if units else "")
-    shape = arg.entry_shape(spec.n)
+    shape = arg.entry_shape(spec.n, n_base=n_base)
     if len(shape) == 2:
         r, c = shape
         i, j = arg.letters()
@@ -97,9 +97,10 @@ def _arg_text(arg, name: str, spec) -> str:
     return text
 
 
-def _io_docs(row, spec) -> dict[str, str]:
-    """Argument name -> its documentation, for every input and output of a row."""
-    return {nm: _arg_text(a, nm, spec) for a in (*row.inputs, *row.outputs) for nm in a.names(spec.n)}
+def _io_docs(row, spec, n_base: int | None = None) -> dict[str, str]:
+    """Argument name -> its documentation, for every input and output of a row (n_base: the count of base
+    parameters, for the shape rule "b")."""
+    return {nm: _arg_text(a, nm, spec, n_base) for a in (*row.inputs, *row.outputs) for nm in a.names(spec.n)}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -335,9 +336,10 @@ extern "C" {{
 extern const {real} {name}_qlim[{spec.n}][2];
 
 """)
+    n_base = next((c for e in entries if e.key == "base_regressor" for _, _, c in e.outputs), None)
     for e in entries:
         row = _row(e.key)
-        purpose, io = _purpose(row), _io_docs(row, spec)
+        purpose, io = _purpose(row), _io_docs(row, spec, n_base)
         lines = [f"/* ---- {e.cname} " + "-" * max(4, 90 - len(e.cname))]
         lines += textwrap.wrap(purpose, 100, initial_indent="   ", subsequent_indent="   ")
         for label, group in (("in ", e.inputs), ("out", e.outputs)):

@@ -16,6 +16,7 @@ import re
 import sympy as sp
 
 from . import quantities
+from .base_parameters import base_latex
 from .kinematics import ELEMENTARY, tidy
 from .python_writer import safe_command, safe_name
 
@@ -89,7 +90,7 @@ def functions_section(d) -> list[str]:
     def args(group):
         out = []
         for a in group:
-            names, shape = a.names(n), _shape_text(a.entry_shape(n))
+            names, shape = a.names(n), _shape_text(a.entry_shape(n, n_base=d.base.count))
             out.append(f"`{names[0]}` ... `{names[-1]}` {shape} each" if a.split else f"`{a.name}` {shape}")
         return ", ".join(out)
 
@@ -191,11 +192,35 @@ def equations_markdown(d, command: str) -> str:
     L += [""] + _heading("kinetic_energy")
     L += ["$T = \\tfrac12 \\dot q^T M \\dot q$ (rotors included). With this robot's numbers:",
           "", f"$$T = {tex(special(dyn.kinetic))}$$", ""]
+    L += _regressor_section(d)
     L += _ik_section(d, tex)
     L += ["## Parameter values", "", "| parameter | value |", "|---|---|"]
     for s, v in zip(sym.params, spec.params()):
         L.append(f"| ${names[s]}$ | {v:.10g} |")
     return "\n".join(L) + "\n"
+
+
+def _regressor_section(d) -> list[str]:
+    """The regressor (how it is made) and the table of base parameters with their closed forms."""
+    base = d.base
+    L = _heading("regressor") + [
+        "Per joint j the standard parameters $m_j$, $m_j c_j$, the inertia about link frame j's origin "
+        "$I_{o,j} = I_{c,j} + m_j (c_j^T c_j\\,1 - c_j c_j^T)$, $I_{a,j} = G_j^2 J_{m,j}$, $F_{v,j} = G_j^2 B_j$, "
+        "$F_{c,j}$, $F_{o,j}$ (Coulomb $F_c\\,\\mathrm{sign}(\\dot q) + F_o\\,[\\dot q \\ne 0]$); column k of Y is "
+        "$\\sum_i J_i^T W_i$ with $W_i$ the wrench at link i's origin per unit of parameter k.", ""]
+    L += _heading("base_regressor")
+    how = ("found and verified in exact arithmetic in the lengths and gravity" if base.exact else
+           "found in floating point (angles that are not multiples of pi/2), verified to round-off")
+    L += [f"{base.count} base parameters of {len(base.standard)} standard ones, {how}; "
+          f"valid for gravity whose zero components are this file's. $Y_b$ holds the columns of Y of the parameter "
+          "each is named after ($R$: others regrouped into it).", "",
+          "| base parameter | closed form |", "|---|---|"]
+    for name, tex in zip(base.names, base.latex):
+        L.append(f"| ${base_latex(name)}$ | ${tex}$ |")
+    unseen = [s.name for k, s in enumerate(base.standard)
+              if k not in base.kept and all(base.matrix[r, k] == 0 for r in range(base.count))]
+    L += ["", "Standard parameters no torque depends on: " + (", ".join(unseen) if unseen else "none") + ".", ""]
+    return L
 
 
 def _ik_section(d, tex) -> list[str]:

@@ -40,6 +40,8 @@ from scara_sym.version import VERSION
 
 from . import quantities
 from .canonical import reduce_trig
+from . import base_parameters
+from .base_parameters import BaseSet, derive_base_parameters
 from .dynamics import Dynamics, derive_dynamics
 from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
@@ -47,6 +49,7 @@ from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
+from .regressor import Regressor, derive_regressor
 
 #: manifest fields that depend on the run, not on the input (left out of byte comparisons)
 VOLATILE_FIELDS = ("derivation_seconds", "total_seconds")
@@ -61,6 +64,8 @@ class Derivation:
     dyn: Dynamics
     ik: ScaraIK | None
     seconds: float
+    reg: Regressor | None = None
+    base: BaseSet | None = None
 
     def closed_forms(self) -> dict[str, list[sp.Matrix]]:
         """The closed form of each quantity, keyed by its name in the table (derive/quantities.py):
@@ -77,6 +82,8 @@ class Derivation:
             "inverse_dynamics": [d.tau],
             "kinetic_energy": [sp.Matrix([[d.kinetic]])],
             "potential_energy": [sp.Matrix([[d.potential]])],
+            "regressor": [self.reg.Y],
+            "base_regressor": [self.reg.Y.extract(list(range(n)), self.base.kept)],
         }
         if self.ik is not None:
             ik = self.ik
@@ -101,7 +108,7 @@ class Derivation:
         out = []
         for q in table:
             names = q.output_names(n)
-            shapes = [a.casadi_shape(n) for a in q.outputs for _ in a.names(n)]
+            shapes = [a.casadi_shape(n, n_base=self.base.count) for a in q.outputs for _ in a.names(n)]
             mats = forms[q.name]
             got = [m.shape for m in mats]
             if got != shapes:
@@ -112,8 +119,9 @@ class Derivation:
         return out
 
 
-#: closed forms that are not polynomials in sin/cos (arccos, square roots): not grouped by trig factor
-_NOT_TRIG_POLYNOMIALS = ("ik",)
+#: closed forms not grouped by trig factor: not polynomials in sin/cos (arccos, square roots), or kept
+#: factored (the regressors: link quantities shared, see derive/regressor.py)
+_NOT_TRIG_POLYNOMIALS = ("ik", "regressor", "base_regressor")
 
 
 def _progress_default(msg: str) -> None:
@@ -130,10 +138,12 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     kin = derive_kinematics(spec, sym)
     progress("link frames, tool pose and geometric Jacobian")
     dyn = derive_dynamics(kin, progress=progress)
+    reg = derive_regressor(kin, progress=progress)
+    base = derive_base_parameters(reg, spec.gravity, sym.consts, progress=progress)
     ik = derive_scara_ik(kin)
     progress("closed-form inverse kinematics: " + (f"SCARA family ({spec.joint_types}), two elbow branches"
                                                      if ik else "not a SCARA-family chain, numerical IK only"))
-    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=ik, seconds=0.0)
+    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=ik, seconds=0.0, reg=reg, base=base)
     if check:
         check_derivation(d)
         progress("symbolic checks passed: M symmetric, dM/dt - 2C skew-symmetric, tau = M qdd + C qd + G + F")
@@ -267,6 +277,7 @@ def module_source(d: Derivation, command: str) -> str:
         out.append(f"    {s.name} = {printer.doprint(e)}\n")
     out.append("    return [" + ", ".join(s.name for s in group_syms) + "]\n")
     out.append(ik_geometry_source(d))
+    out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
         out.append("\n\n" + builder_source(b, printer, unpack, param_index, group_index))

@@ -13,8 +13,9 @@ list of Functions) and scara_sym/robot.py (which Functions the Robot methods wra
 they return). Every Function also has a parametric variant, named with PARAMETRIC_SUFFIX, taking
 the parameter vector p as its last input (PARAMETER).
 
-Shapes are tuples of dimensions: a number, "n" (the joint count), "n+1", "14n", or "p" (the
-length of the parameter vector). () is a scalar, ("n",) a vector, ("n", "n") a matrix; a CasADi
+Shapes are tuples of dimensions: a number, "n" (the joint count), "n+1", "14n", "p" (the
+length of the parameter vector) or "b" (the robot's count of base parameters, known once derived:
+the generated module's BASE_PARAMETERS). () is a scalar, ("n",) a vector, ("n", "n") a matrix; a CasADi
 Function holds a vector as an r x 1 and a scalar as a 1 x 1 matrix. An argument with `split` is one
 Function output per leading index (link_frames: T0 ... Tn, each 4 x 4), stacked by the Robot method.
 
@@ -30,17 +31,21 @@ from dataclasses import dataclass
 #: the name of a Function's parametric variant: name + PARAMETRIC_SUFFIX
 PARAMETRIC_SUFFIX = "_p"
 
-_DIM = re.compile(r"(\d*)n(?:\+(\d+))?|p")
+_DIM = re.compile(r"(\d*)n(?:\+(\d+))?|p|b")
 
 
-def dimension(d: int | str, n: int, n_params: int | None = None) -> int:
-    """A shape rule's dimension for a robot of n joints (and n_params parameters): 4, "n", "n+1",
-    "14n" (a multiple of n, plus a number if wanted: "10n+3"), "p"."""
+def dimension(d: int | str, n: int, n_params: int | None = None, n_base: int | None = None) -> int:
+    """A shape rule's dimension for a robot of n joints (n_params parameters, n_base base parameters):
+    4, "n", "n+1", "14n" (a multiple of n, plus a number if wanted: "10n+3"), "p", "b"."""
     if isinstance(d, int):
         return d
     m = _DIM.fullmatch(d) if isinstance(d, str) else None
     if m is None:
-        raise ValueError(f"not a dimension rule: {d!r} (a number, 'n', 'kn', 'kn+m' or 'p')")
+        raise ValueError(f"not a dimension rule: {d!r} (a number, 'n', 'kn', 'kn+m', 'p' or 'b')")
+    if d == "b":
+        if n_base is None:
+            raise ValueError("the dimension 'b' needs the robot's count of base parameters")
+        return n_base
     if d == "p":
         if n_params is None:
             raise ValueError("the dimension 'p' needs the length of the parameter vector")
@@ -69,9 +74,9 @@ class Arg:
     split: bool = False
     index: tuple = ()
 
-    def shape_for(self, n: int, n_params: int | None = None) -> tuple[int, ...]:
+    def shape_for(self, n: int, n_params: int | None = None, n_base: int | None = None) -> tuple[int, ...]:
         """The numpy shape for one configuration of an n-joint robot (a split argument: stacked)."""
-        return tuple(dimension(d, n, n_params) for d in self.shape)
+        return tuple(dimension(d, n, n_params, n_base) for d in self.shape)
 
     def names(self, n: int) -> list[str]:
         """The Function's argument names: [name], or name0 ... name{k-1} when split."""
@@ -79,14 +84,14 @@ class Arg:
             return [self.name]
         return [f"{self.name}{i}" for i in range(dimension(self.shape[0], n))]
 
-    def entry_shape(self, n: int, n_params: int | None = None) -> tuple[int, ...]:
+    def entry_shape(self, n: int, n_params: int | None = None, n_base: int | None = None) -> tuple[int, ...]:
         """The numpy shape of each Function argument it stands for (a split argument: one slice)."""
-        shape = self.shape_for(n, n_params)
+        shape = self.shape_for(n, n_params, n_base)
         return shape[1:] if self.split else shape
 
-    def casadi_shape(self, n: int, n_params: int | None = None) -> tuple[int, int]:
+    def casadi_shape(self, n: int, n_params: int | None = None, n_base: int | None = None) -> tuple[int, int]:
         """(rows, columns) of each Function argument it stands for: a vector r x 1, a scalar 1 x 1."""
-        shape = self.entry_shape(n, n_params)
+        shape = self.entry_shape(n, n_params, n_base)
         return (shape + (1, 1))[:2] if len(shape) < 2 else shape
 
     def letters(self) -> tuple[str, str]:
@@ -131,10 +136,10 @@ class Quantity:
     def output_names(self, n: int) -> list[str]:
         return [nm for a in self.outputs for nm in a.names(n)]
 
-    def output_shapes(self, n: int) -> list[tuple[int, ...]]:
+    def output_shapes(self, n: int, n_base: int | None = None) -> list[tuple[int, ...]]:
         """The numpy shape of each Function output for one configuration (what a Robot method returns
         before a split output is stacked): every n, so a 1x1 M of a one-joint robot is still (1, 1)."""
-        return [a.entry_shape(n) for a in self.outputs for _ in a.names(n)]
+        return [a.entry_shape(n, n_base=n_base) for a in self.outputs for _ in a.names(n)]
 
 
 _q = Arg("q", ("n",), "joint positions", kind="position")
@@ -190,6 +195,22 @@ QUANTITIES: tuple[Quantity, ...] = (
     Quantity("potential_energy", "Potential energy", "Potential energy of gravity, zero at the world origin",
              "PE = -sum_i m_i g . p_ci",
              (_q,), (Arg("PE", (), "potential energy", unit="J"),)),
+    Quantity("regressor", "Regressor", "Joint torques as a linear function of the 14 standard parameters of each "
+             "joint (scara_sym.parameters: m, m c, inertia about the link frame's origin, G^2 Jm, G^2 B, Fc, Fo)",
+             "tau = Y(q, qd, qdd) pi",
+             (_q, _qd, _qdd), (Arg("Y", ("n", "14n"), "regressor: column k is the torque of joint i per unit of "
+                                   "standard parameter k (m1, mx1, ..., Fo1, m2, ...), in the units of tau per unit "
+                                   "of that parameter", index=("i", "k")),),
+             note="Y depends on the geometry and gravity only; with pi = standard_parameters it is the inverse "
+                  "dynamics (exact Coulomb term: Fc sign(qd) + Fo [qd != 0])"),
+    Quantity("base_regressor", "Base regressor", "The regressor's columns of the base parameters, the minimal "
+             "combinations of the standard parameters the torques determine",
+             "tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi",
+             (_q, _qd, _qdd), (Arg("Yb", ("n", "b"), "base regressor: column k is the torque of joint i per unit of "
+                                   "base parameter k (BASE_PARAMETERS names, expressions and matrix)",
+                                   index=("i", "k")),),
+             note="valid for gravity with the robot file's zero components (the base parameters are derived for "
+                  "that pattern)"),
     Quantity("ik", "Inverse kinematics", "Closed-form inverse kinematics of a SCARA pose, both elbow branches",
              "cos B = (|w|^2 - l1^2 - l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)",
              (Arg("pose", (4,), "x, y, z of the tool point and yaw = atan2(T[1], T[0]) of the tool frame",

@@ -95,11 +95,11 @@ def read_generated(folder: str | Path) -> tuple[RobotSpec, types.ModuleType, dic
 _METHODS = tuple(q.name for q in quantities.methods())
 
 
-def _method_shapes(name: str, n: int) -> list[tuple[int, ...]]:
+def _method_shapes(name: str, n: int, n_base: int | None = None) -> list[tuple[int, ...]]:
     """The numpy shape of each output of a method for one configuration, from its row's shape rules
     (quantities.Quantity.output_shapes): for every n, so a 1x1 CasADi result of a one-joint robot is
-    still M (1, 1), J (6, 1), tau (1,); energies are floats."""
-    return quantities.quantity(name).output_shapes(n)
+    still M (1, 1), J (6, 1), tau (1,); energies are floats. n_base: the count of base parameters."""
+    return quantities.quantity(name).output_shapes(n, n_base)
 
 
 class Robot:
@@ -134,8 +134,10 @@ class Robot:
         self._ik_solver = None  # the closed-form IK, built on first use
         # backend: "auto" | "compiled" | "interpreted" (None: $SCARA_SYM_BACKEND, else "auto"); see compiled.py
         self._backend = backend if hasattr(backend, "description") else select_backend(backend)
-        self._fast = {name: FastFunction(self.functions[name], self._backend, shapes=_method_shapes(name, self.n))
-                      for name in _METHODS}
+        n_base = len(module.BASE_PARAMETERS["names"]) if hasattr(module, "BASE_PARAMETERS") else None
+        self._fast = {name: FastFunction(self.functions[name], self._backend, shapes=_method_shapes(name, self.n, n_base))
+                      for name in _METHODS if name in self.functions}
+        self._base_parameters = None
 
     def __repr__(self):
         extra = f", {self.label}" if self.label else ""
@@ -298,6 +300,54 @@ class Robot:
     def potential_energy(self, q):
         """PE = -sum_i m_i g . p_ci, zero at the world origin [J]: a float, or (N,)."""
         return self._fast["potential_energy"](q)
+
+    # -- identification ---------------------------------------------------------------------------
+    def regressor(self, q, qd, qdd) -> np.ndarray:
+        """tau = Y(q, qd, qdd) pi, pi the 14 n standard parameters (scara_sym.parameters, robot.standard_parameters()):
+        (n, 14 n) or (N, n, 14 n). Y depends on the geometry and gravity only."""
+        return self._fast["regressor"](q, qd, qdd)
+
+    def base_regressor(self, q, qd, qdd) -> np.ndarray:
+        """tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi: the columns of the base parameters (robot.base_parameters):
+        (n, b) or (N, n, b). ScaraSymError when this variant's gravity breaks what the base parameters hold for."""
+        self.base_parameters  # noqa: B018  (checks the gravity pattern)
+        return self._fast["base_regressor"](q, qd, qdd)
+
+    def standard_parameters(self) -> np.ndarray:
+        """pi of this robot (14 n,): scara_sym.parameters.standard_parameters of its spec (variants included)."""
+        from .parameters import standard_parameters
+
+        return standard_parameters(self.spec)
+
+    @property
+    def base_parameters(self):
+        """The base parameters (scara_sym.parameters.BaseParameters, from the generated module's BASE_PARAMETERS):
+        names, expressions, latex, matrix (b, 14 n) with pi_b = matrix @ pi, standard_names, identifiable.
+        ScaraSymError when this variant's gravity has other zero components than the robot file's (or
+        another value, where a regrouping coefficient depends on gravity)."""
+        if self._base_parameters is None:
+            from .parameters import BaseParameters, standard_names
+
+            data = getattr(self.module, "BASE_PARAMETERS", None)
+            if data is None:
+                raise GeneratedCodeError(f"{self.name}: the generated module has no BASE_PARAMETERS; re-derive")
+            gravity = tuple(self.params[-3:])
+            pattern = tuple(g != 0.0 for g in gravity)
+            if pattern != tuple(data["gravity_pattern"]) or (data["gravity_dependent"]
+                                                             and gravity != tuple(float(x) for x in self.module.PARAMS[-3:])):
+                raise ScaraSymError(f"{self.name}: the base parameters were derived for gravity with non-zero components "
+                                    f"{data['gravity_pattern']} (x, y, z); this robot's gravity {list(gravity)} differs: "
+                                    f"re-derive a robot file with this gravity")
+            k = 14 * self.n
+            matrix = np.zeros((len(data["names"]), k))
+            for r, row in enumerate(data["matrix"]):
+                for c, v in row.items():
+                    matrix[r, c] = v
+            self._base_parameters = BaseParameters(
+                names=tuple(data["names"]), expressions=tuple(data["expressions"]), latex=tuple(data["latex"]),
+                matrix=matrix, standard_names=standard_names(self.n), identifiable=np.any(matrix != 0, axis=0),
+                geometry=tuple(data["geometry"]))
+        return self._base_parameters
 
     # -- simulation -------------------------------------------------------------------------------
     def simulate(self, controller, q0, qd0, t_final: float, dt: float, method: str = "rk4", **options):
