@@ -18,13 +18,13 @@ NOISE = 0.01  # torque noise std, as a fraction of each joint's peak torque
 ENCODER = 2 * np.pi / 2 ** 16  # position quantum [rad, or m for the prismatic joint]
 
 
-def regressor_robot(robot):
-    """The robot with the regressor Functions."""
+def tutorial():
+    """The tutorial's SCARA with the regressor Functions: the committed generated/ code, or (until it is
+    re-derived) a derivation of the robot file."""
+    robot = scara_sym.load()
     if "base_regressor" in robot.functions:
         return robot
-    from identify_standin import StandIn  # until branch regressor is merged
-
-    return StandIn(robot)
+    return scara_sym.load(scara_sym.default_robot_file(), progress=lambda m: None)
 
 
 def perturbed_truth(nominal):
@@ -40,7 +40,7 @@ def perturbed_truth(nominal):
         setp(f"B_{j}", 1.6 * p[names.index(f"B_{j}")])
         setp(f"Tc_pos_{j}", 0.02 / j)
         setp(f"Tc_neg_{j}", -0.015 / j)
-    return regressor_robot(nominal.with_params(p).with_payload(1.0, (0.0, 0.0, 0.03), (1e-3, 1e-3, 5e-4, 0, 0, 0)))
+    return nominal.with_params(p).with_payload(1.0, (0.0, 0.0, 0.03), (1e-3, 1e-3, 5e-4, 0, 0, 0))
 
 
 def measure(true, t, q, qd, qdd, rng):
@@ -51,9 +51,9 @@ def measure(true, t, q, qd, qdd, rng):
 
 @pytest.fixture(scope="module")
 def setup(tmp_path_factory):
-    nominal = regressor_robot(scara_sym.load())
+    nominal = tutorial()
     exc = I.design_excitation(nominal, duration=8.0, harmonics=4, rate=250.0, max_iter=15)
-    true = perturbed_truth(scara_sym.load())
+    true = perturbed_truth(nominal)
     rng = np.random.default_rng(7)
     d = tmp_path_factory.mktemp("identify")
     qm, taum, sigma, _ = measure(true, exc.t, exc.q, exc.qd, exc.qdd, rng)
@@ -180,7 +180,9 @@ def test_excitation_keeps_out_of_a_zone_the_random_start_crosses(setup):
     start = I.design_excitation(robot, max_iter=0, **args)  # the random start, unoptimised
     P0 = robot.fk(I.fourier(start.t, *start.random, start.base_frequency)[0])[:, :2, 3]
     (cx, cy), r = P0[len(P0) // 3], 0.03  # a zone on the start's path
-    exc = I.design_excitation(robot, max_iter=15, keep_out=[(cx, cy, r)], **args)
+    with pytest.raises(scara_sym.LimitError, match=r"no trajectory within every limit in 2 iterations.*keep-out zone"):
+        I.design_excitation(robot, max_iter=2, keep_out=[(cx, cy, r)], **args)  # not enough to leave the zone
+    exc = I.design_excitation(robot, max_iter=40, keep_out=[(cx, cy, r)], **args)
     assert np.allclose(exc.random[1], start.random[1])  # the same start
     P = robot.fk(exc.q)[:, :2, 3]
     assert np.hypot(P[:, 0] - cx, P[:, 1] - cy).min() >= r and exc.violations["keep-out"].amount == 0

@@ -10,15 +10,15 @@ import scara_sym
 from scara_sym.cli import main
 from scara_sym.identify import write_log
 
-from test_identify import measure, perturbed_truth
+from test_identify import measure, perturbed_truth, tutorial
+
+ROBOT = str(scara_sym.default_robot_file())  # the robot file, as a user passes it (derived on first use, cached)
 
 
 @pytest.fixture(scope="module")
 def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("cli")
-    if "base_regressor" not in scara_sym.load().functions:
-        pytest.skip("the regressor Functions are not in generated/ yet (branch regressor)")
-    assert main(["excite", "scara_tutorial", "-o", str(d / "exc.csv"), "--duration", "6", "--harmonics", "3",
+    assert main(["excite", ROBOT, "-o", str(d / "exc.csv"), "--duration", "6", "--harmonics", "3",
                  "--rate", "200"]) == 0
     return d
 
@@ -45,7 +45,7 @@ def test_excite_writes_the_trajectory_and_a_plot(files, capsys):
 def test_identify_end_to_end(files, capsys):
     d = files
     _, t, q, qd, qdd = excitation(d)
-    true = perturbed_truth(scara_sym.load())
+    true = perturbed_truth(tutorial())
     rng = np.random.default_rng(3)
     qm, taum, sigma, _ = measure(true, t, q, qd, qdd, rng)
     write_log(d / "DATA.csv", t, qm, tau=taum)
@@ -53,7 +53,7 @@ def test_identify_end_to_end(files, capsys):
     qvm, tauvm, _, tau_true = measure(true, t, qv, qdv, qddv, rng)
     write_log(d / "VAL.csv", t, qvm, tau=tauvm)
     out = d / "IDENTIFIED.toml"
-    rc = main(["identify", "scara_tutorial", str(d / "DATA.csv"), "-o", str(out), "--validate", str(d / "VAL.csv"),
+    rc = main(["identify", ROBOT, str(d / "DATA.csv"), "-o", str(out), "--validate", str(d / "VAL.csv"),
                "--report", str(d / "rep")])
     printed = capsys.readouterr().out
     assert rc == 0, printed
@@ -66,14 +66,14 @@ def test_identify_end_to_end(files, capsys):
     rel = np.sqrt(np.mean(err ** 2, axis=0)) / np.sqrt(np.mean(tau_true ** 2, axis=0))
     assert np.all(rel < 0.01), rel
     # a second run does not replace the file it may not have written, without --force
-    rc = main(["identify", "scara_tutorial", str(d / "DATA.csv"), "-o", str(out)])
+    rc = main(["identify", ROBOT, str(d / "DATA.csv"), "-o", str(out)])
     assert rc == 2 and "--force" in capsys.readouterr().err
 
 
 def test_bad_data_is_a_one_line_error(files, tmp_path, capsys):
     bad = tmp_path / "bad.csv"
     bad.write_text("t,q1,q2,q3,q4,tau1,tau2,tau3\n" + "0,0,0,0,0,0,0,0\n" * 12)
-    rc = main(["identify", "scara_tutorial", str(bad), "-o", str(tmp_path / "x.toml")])
+    rc = main(["identify", ROBOT, str(bad), "-o", str(tmp_path / "x.toml")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1
     assert "bad.csv, line 1: missing column 'tau4'" in err

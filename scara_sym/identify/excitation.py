@@ -217,7 +217,8 @@ def design_excitation(robot, duration: float = 10.0, harmonics: int = 5, rate: f
     scara_sym.optimize); limits: overrides of the robot file's (scara_sym.optimize.Limits.of);
     samples: the number of time samples in the objective (default 10 K, at least 40; the limits are imposed at 4 times as many); seed: the
     random start; progress: a callable receiving one line per 10 iterations (None: silent).
-    Raises LimitError when no random series keeps the limits, InputError on bad arguments.
+    Raises LimitError when no random series keeps the limits or no iterate keeps a keep-out zone the
+    random start crosses (more max_iter then), InputError on bad arguments.
     """
     who = "design_excitation"
     T = positive_number(duration, "duration", who)
@@ -333,6 +334,11 @@ def design_excitation(robot, duration: float = 10.0, harmonics: int = 5, rate: f
     qo, qdo, qddo = fourier(t, q0o, ao, bo, f0)
     tau_o = _eval(idf, qo, qdo, qddo)
     viol = violations_at(robot, lim, t, qo, qdo, tau_o, zones, "output samples")
+    broken = [v for v in viol.values() if v.amount > 0]
+    if broken:
+        raise LimitError(f"{who}: IPOPT found no trajectory within every limit in {int(max_iter)} iterations "
+                         f"({status}): " + "; ".join(str(v) for v in broken) + "; allow more iterations (max_iter) "
+                         f"or fewer constraints")
     qr = fourier(t, q0r, ar, br, f0)
     Wo, Wr = stacked(Yb, qo, qdo, qddo), stacked(Yb, *qr)
     return Excitation(t=t, q=qo, qd=qdo, qdd=qddo, tau=tau_o, q0=q0o, a=ao, b=bo, base_frequency=f0,
