@@ -135,7 +135,7 @@ def cmd_excite(args) -> int:
         _refuse_overwrite(path, args.force)
     robot = load(args.robot)
     exc = design_excitation(robot, duration=args.duration, harmonics=args.harmonics, rate=args.rate,
-                            progress=lambda msg: print(f"  [excite] {msg}", file=sys.stderr, flush=True))
+                            max_iter=args.max_iter, progress=lambda msg: print(f"  [excite] {msg}", file=sys.stderr, flush=True))
     write_log(out, exc.t, exc.q, exc.qd, exc.qdd)
     plot_joint_trajectory(exc.t, exc.q, exc.qd, exc.qdd, robot, plot, title="Excitation trajectory")
     print(exc.summary())
@@ -239,6 +239,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--duration", type=float, default=10.0, metavar="S", help="duration = one period [s] (default 10)")
     p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
     p.add_argument("--rate", type=float, default=500.0, metavar="HZ", help="sample rate of the CSV [Hz] (default 500)")
+    p.add_argument("--max-iter", type=int, default=80, metavar="N", help="IPOPT iterations at most (default 80)")
     p.add_argument("--force", action="store_true", help="replace existing output files")
     p.set_defaults(func=cmd_excite)
 

@@ -182,7 +182,7 @@ def test_excitation_keeps_out_of_a_zone_the_random_start_crosses(setup):
     (cx, cy), r = P0[len(P0) // 3], 0.03  # a zone on the start's path
     with pytest.raises(scara_sym.LimitError, match=r"no trajectory within every limit in 2 iterations.*keep-out zone"):
         I.design_excitation(robot, max_iter=2, keep_out=[(cx, cy, r)], **args)  # not enough to leave the zone
-    exc = I.design_excitation(robot, max_iter=40, keep_out=[(cx, cy, r)], **args)
+    exc = I.design_excitation(robot, max_iter=25, keep_out=[(cx, cy, r)], **args)
     assert np.allclose(exc.random[1], start.random[1])  # the same start
     P = robot.fk(exc.q)[:, :2, 3]
     assert np.hypot(P[:, 0] - cx, P[:, 1] - cy).min() >= r and exc.violations["keep-out"].amount == 0

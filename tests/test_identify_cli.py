@@ -19,7 +19,7 @@ ROBOT = str(scara_sym.default_robot_file())  # the robot file, as a user passes 
 def files(tmp_path_factory):
     d = tmp_path_factory.mktemp("cli")
     assert main(["excite", ROBOT, "-o", str(d / "exc.csv"), "--duration", "6", "--harmonics", "3",
-                 "--rate", "200"]) == 0
+                 "--rate", "200", "--max-iter", "10"]) == 0
     return d
 
 
@@ -60,7 +60,7 @@ def test_identify_end_to_end(files, capsys):
     assert "base parameter" in printed and "validation log" in printed
     assert all((d / "rep" / f).stat().st_size > 0 for f in ("report.txt", "base_parameters.csv", "torques.png"))
     # the identified file loads and derives (a fresh derivation) and predicts the true robot's torques
-    identified = scara_sym.load(out, progress=lambda m: None)
+    identified = scara_sym.load(out, progress=lambda m: None, backend="interpreted")
     assert identified.name == "scara_tutorial_identified"
     err = identified.inverse_dynamics(qv, qdv, qddv) - tau_true
     rel = np.sqrt(np.mean(err ** 2, axis=0)) / np.sqrt(np.mean(tau_true ** 2, axis=0))
