@@ -7,7 +7,8 @@
 The model: tau_kj = Y_b(q_k, qd_k, qdd_k)_j . pi_b + e_kj, the noise e_kj independent with a
 variance sigma_j^2 per joint. The rows of all samples are stacked (sample-major) and solved
 
-- OLS: pi_b = argmin ||Y pi_b - tau||^2 (numpy's SVD-based lstsq on columns scaled to unit norm);
+- OLS: pi_b = argmin ||Y pi_b - tau||^2 (one Householder QR of [Y D | tau], D scaling Y's columns to
+  unit norm: R, Q^T tau, then back substitution);
   cov = s^2 (Y^T Y)^-1, s^2 = ||r||^2 / (R - b) over the R rows kept;
 - WLS (weighted=True): sigma_j^2 = ||r_j||^2 / (R_j - b R_j / R) from the OLS residuals r_j of joint
   j (R_j rows), then the rows divided by sigma_j and solved again; cov = s_w^2 (Y^T W Y)^-1 with
@@ -90,18 +91,40 @@ def zero_speed_mask(qd, zero_speed=None) -> tuple[np.ndarray, np.ndarray]:
     return keep, thr
 
 
-def _rank_check(Y, names, q, source: str):
-    """IdentifiabilityError unless the scaled Y has full column rank."""
-    b = Y.shape[1]
+@dataclass(frozen=True)
+class _Fit:
+    """One least-squares solve by a single QR of the column-scaled [Y | y]: x, the triangular factor R of
+    Y / norms, the column norms."""
+
+    x: np.ndarray
+    R: np.ndarray
+    norms: np.ndarray
+
+    def covariance(self, s2: float) -> np.ndarray:
+        """s2 (Y^T Y)^-1 from R (no normal matrix formed)."""
+        Rinv = scipy.linalg.solve_triangular(self.R, np.eye(self.R.shape[0]))
+        return s2 * (Rinv @ Rinv.T) / np.outer(self.norms, self.norms)
+
+
+def _qr(Y, y) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(R (b, b), Q^T y (b,), norms) of the column-scaled Y, from one QR of [Y / norms | y]."""
     norms = np.linalg.norm(Y, axis=0)
-    zero = np.flatnonzero(norms == 0)
     scale = np.where(norms > 0, norms, 1.0)
-    Ys = Y / scale
-    if Y.shape[0] < b:
-        raise IdentifiabilityError(f"{source}: {Y.shape[0]} usable torque rows for {b} base parameters; more samples "
+    Ra = np.linalg.qr(np.column_stack([Y / scale, y]), mode="r")
+    b = Y.shape[1]
+    return Ra[:b, :b], Ra[:b, b], norms
+
+
+def _rank_check(R, norms, names, q, rows: int, source: str):
+    """IdentifiabilityError unless the scaled regressor (its factor R) has full column rank. A pivoted QR
+    of R sees what one of Y would (the same column inner products) at b x b cost."""
+    b = R.shape[1]
+    if rows < b:
+        raise IdentifiabilityError(f"{source}: {rows} usable torque rows for {b} base parameters; more samples "
                                    f"(with the joints moving) are needed", names)
-    _, R, piv = scipy.linalg.qr(Ys, mode="economic", pivoting=True)
-    d = np.abs(np.diag(R))
+    zero = np.flatnonzero(norms == 0)
+    _, Rp, piv = scipy.linalg.qr(R, pivoting=True)
+    d = np.abs(np.diag(Rp))
     r = int(np.sum(d > RCOND * d[0])) if d.size and d[0] > 0 else 0
     if r == b and zero.size == 0:
         return
@@ -115,19 +138,8 @@ def _rank_check(Y, names, q, source: str):
         f"every joint moving in both directions (`scara-sym excite` designs one)", [names[k] for k in bad])
 
 
-def _solve(Y, y):
-    norms = np.linalg.norm(Y, axis=0)
-    x, *_ = np.linalg.lstsq(Y / norms, y, rcond=None)
-    return x / norms
-
-
-def _covariance(Y, s2):
-    """s2 (Y^T Y)^-1 through the scaled QR (numerically safer than inverting the normal matrix)."""
-    norms = np.linalg.norm(Y, axis=0)
-    R = np.linalg.qr(Y / norms, mode="r")
-    Rinv = scipy.linalg.solve_triangular(R, np.eye(R.shape[0]))
-    C = (Rinv @ Rinv.T) / np.outer(norms, norms)
-    return s2 * C
+def _fit(R, qty, norms) -> _Fit:
+    return _Fit(scipy.linalg.solve_triangular(R, qty) / norms, R, norms)
 
 
 def least_squares(robot, q, qd, qdd, tau, weighted: bool = True, zero_speed=None, source: str = "data") -> Estimate:
@@ -148,9 +160,10 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = True, zero_speed=None
     Y = Yb[keep]  # (R, b): sample-major rows of the kept (sample, joint) pairs
     y = tau[keep]
     joint_of_row = np.nonzero(keep)[1]
-    _rank_check(Y, names, q, source)
     R = Y.shape[0]
-    x = _solve(Y, y)
+    Rf, qty, norms = _qr(Y, y)
+    _rank_check(Rf, norms, names, q, R, source)
+    x = _fit(Rf, qty, norms).x
     r = y - Y @ x
     rows = np.bincount(joint_of_row, minlength=n)
     if weighted:
@@ -159,18 +172,19 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = True, zero_speed=None
         sigma = np.where(rows > 0, np.maximum(sigma, 1e-12 * np.max(sigma, initial=1.0)), 1.0)
         w = 1.0 / sigma[joint_of_row]
         Yw, yw = Y * w[:, None], y * w
-        x = _solve(Yw, yw)
+        fit = _fit(*_qr(Yw, yw))
+        x = fit.x
         rw = yw - Yw @ x
         s2 = float(rw @ rw) / max(R - b, 1)
-        cov = _covariance(Yw, s2)
-        info = Yw.T @ Yw / s2
+        cov = fit.covariance(s2)
+        info = (fit.R.T @ fit.R) * np.outer(fit.norms, fit.norms) / s2
         r = y - Y @ x
         method = "wls"
     else:
         s2 = float(r @ r) / max(R - b, 1)
         sigma = np.full(n, np.sqrt(s2))
-        cov = _covariance(Y, s2)
-        info = Y.T @ Y / s2
+        cov = _Fit(x, Rf, norms).covariance(s2)
+        info = (Rf.T @ Rf) * np.outer(norms, norms) / s2
         method = "ols"
     std = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     with np.errstate(divide="ignore"):
