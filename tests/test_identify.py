@@ -186,3 +186,16 @@ def test_excitation_keeps_out_of_a_zone_the_random_start_crosses(setup):
     assert np.allclose(exc.random[1], start.random[1])  # the same start
     P = robot.fk(exc.q)[:, :2, 3]
     assert np.hypot(P[:, 0] - cx, P[:, 1] - cy).min() >= r and exc.violations["keep-out"].amount == 0
+
+
+def test_robot_file_text_from_outside_is_escaped():
+    from scara_sym.identify import robot_toml
+    from scara_sym.spec import parse_robot
+
+    spec = scara_sym.load().spec
+    nasty = 'log "x".csv\n[[joint]]\nname = "evil" \\ \u0007 \U0001F600 \x7f'
+    text = robot_toml(spec, description=nasty, comments=["from " + nasty])
+    back = parse_robot(text)
+    assert back.description == nasty and back.n == spec.n and back.params() == spec.params()
+    assert all(line.startswith("#") or not line.startswith("[[joint]]\nname") for line in text.splitlines())
+    assert text.count("[[joint]]") == spec.n  # no table injected, by the description or the comment

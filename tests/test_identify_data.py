@@ -68,6 +68,8 @@ def test_reads_the_format_with_joint_names_extra_columns_and_derivatives(tmp_pat
      r"DATA\.csv, line 14, column 't': the sample interval 0\.0125 s \(from line 13\) differs from the median 0\.01 s by 25 %"),
     (lambda h, r: (h + ["q1"], [x + ["0"] for x in r]), r"DATA\.csv, line 1: column 10 repeats the name 'q1' of column 2"),
     (lambda h, r: (h, r[:4]), r"DATA\.csv: 4 samples; at least 10 are needed"),
+    (lambda h, r: (h + ["tau5"], [x + ["0"] for x in r]),
+     r"DATA\.csv, line 1: column 10 is tau5, but the robot has 4 joints"),
 ])
 def test_bad_files_name_file_line_and_column(tmp_path, edit, pattern):
     header, rows = edit(*base_table())

@@ -12,7 +12,8 @@ one row per sample at a constant rate. Columns, for joint j = 1..n with robot-fi
     qdj  or qd_NAME      velocity (optional: estimated from the positions when absent)
     qddj or qdd_NAME     acceleration (optional: estimated when absent)
 
-Other columns are ignored. Every problem raises DataFileError naming the file, the line (the header
+Other columns are ignored (but a q or tau column beyond the robot's n joints, q{n+1}, is an error:
+the log of another robot). Every problem raises DataFileError naming the file, the line (the header
 is line 1), the column and the value: a missing column, a row with the wrong number of fields, a
 field that is not a number, NaN or infinite values (which rows), a time that does not increase or
 a sample rate that is not constant.
@@ -131,6 +132,10 @@ def read_log(path, robot, text: str | None = None) -> LogData:
             idx.append(hit[0])
         return idx
 
+    for kind in ("q", "tau"):
+        if f"{kind}{n + 1}" in seen:
+            raise DataFileError(f"{src}, line {hline}: column {seen[f'{kind}{n + 1}'] + 1} is {kind}{n + 1}, but the robot "
+                                f"has {n} joint{'s' if n != 1 else ''}: a log of another robot?")
     if "t" not in seen:
         raise DataFileError(f"{src}, line {hline}: missing column 't' (time [s]); the header has "
                             f"{', '.join(repr(h) for h in header)}")
