@@ -197,5 +197,6 @@ def test_robot_file_text_from_outside_is_escaped():
     text = robot_toml(spec, description=nasty, comments=["from " + nasty])
     back = parse_robot(text)
     assert back.description == nasty and back.n == spec.n and back.params() == spec.params()
-    assert all(line.startswith("#") or not line.startswith("[[joint]]\nname") for line in text.splitlines())
-    assert text.count("[[joint]]") == spec.n  # no table injected, by the description or the comment
+    lines = text.splitlines()
+    assert sum(line == "[[joint]]" for line in lines) == spec.n  # no table injected by the description or comment
+    assert lines[0].startswith("# from log") and lines[1].startswith("name = ")  # the comment stayed one line
