@@ -117,7 +117,7 @@ def test_consistent_estimate_matches_the_sdp(setup):
     for e in (est, dataclasses.replace(est, values=v)):
         c = I.consistent_parameters(nominal, e)
         p, f_sdp = I.sdp_reference(nominal, e)
-        assert c.objective == pytest.approx(f_sdp, rel=1e-5, abs=1e-7)
+        assert c.objective == pytest.approx(f_sdp, rel=1e-6)
         dist = np.abs(nominal.base_parameters.matrix @ p - c.base) / e.std
         assert dist.max() < 1e-2, dist
         scara_sym.parameters.spec_from_standard(nominal.spec, c.pi)  # physical (raises otherwise)

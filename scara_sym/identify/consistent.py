@@ -29,7 +29,10 @@ keeps it strictly inside, so the result passes the file reader's checks.
 
 Solved with IPOPT (CasADi) on a parametrisation feasible by construction: J_j = eps_j 1 + L_j L_j^T
 with L_j lower-triangular (10 unknowns per link), Ia = alpha^2, Fv = beta^2, Fc + Fo = gamma^2,
-Fc - Fo = delta^2. Every point of it is feasible and every feasible point has such a factor; the
+Fc - Fo = delta^2 (x: 14 unknowns per joint, pi = pi(x)). IPOPT works on the lifted form (pi and x
+unknown, the quadratic objective in pi, pi = pi(x) as equality constraints), which converges in tens
+of iterations where f(pi(x)) in x alone took hundreds; the result is pi(x*), feasible whatever the
+constraints' residual. Every point of it is feasible and every feasible point has such a factor; the
 problem in L is not convex, but with square factors its local minima are global (Burer and Monteiro,
 Math. Program. 2005), and the tests check it against the semidefinite programme solved by a conic
 solver (cvxpy with Clarabel, `sdp_reference`): the same optimum to solver tolerance.
@@ -152,7 +155,7 @@ def _start(pi0, K, th, S, eps, n):
     return pi0 + 0.95 * lo * step
 
 
-def consistent_parameters(robot, est, prior_weight: float = PRIOR_WEIGHT, max_iter: int = 1000) -> Consistent:
+def consistent_parameters(robot, est, prior_weight: float = PRIOR_WEIGHT, max_iter: int = 500) -> Consistent:
     """The closest physically consistent standard parameters to the estimate `est` (module docstring)."""
     data = problem_data(robot, est, prior_weight)
     K, th, H, pi0, S, lam, eps = data
@@ -179,20 +182,23 @@ def consistent_parameters(robot, est, prior_weight: float = PRIOR_WEIGHT, max_it
         fl = 1e-3 * S[_K * j + 10:_K * j + 14]
         x0 += [L0[r, c] for r, c in tril] + [math.sqrt(max(v, f_)) for v, f_ in
                                                  zip((b0[10], b0[11], b0[12] + b0[13], b0[12] - b0[13]), fl)]
-    pi = ca.vertcat(*blocks)
-    e = ca.mtimes(ca.DM(U), ca.mtimes(ca.DM(K), pi) - ca.DM(th))
-    d = (pi - ca.DM(pi0)) / ca.DM(S)
+    g = ca.vertcat(*blocks)  # pi(x): feasible for every x
+    P = ca.SX.sym("pi", 14 * n)
+    e = ca.mtimes(ca.DM(U), ca.mtimes(ca.DM(K), P) - ca.DM(th))
+    d = (P - ca.DM(pi0)) / ca.DM(S)
     f = ca.dot(e, e) + lam * ca.dot(d, d)
-    pif = ca.Function("pi_of_x", [x], [pi])
+    pif = ca.Function("pi_of_x", [x], [g])
     x0 = np.array(x0)
-    f0 = float(ca.Function("f", [x], [f])(x0))
+    f0 = float(ca.Function("f", [P], [f])(start))
     scale = 1.0 / max(f0, 1.0)
-    solver = ca.nlpsol("consistent", "ipopt", {"x": x, "f": scale * f},
+    # lifted: the objective, quadratic in pi, and pi = pi(x) as equality constraints (scaled by S): IPOPT's
+    # Newton steps then see the objective's constant curvature (30x fewer iterations than f(pi(x)) in x alone)
+    solver = ca.nlpsol("consistent", "ipopt", {"x": ca.vertcat(P, x), "f": scale * f, "g": (P - g) / ca.DM(S)},
                        {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.max_iter": int(max_iter),
-                        "ipopt.tol": 1e-12, "ipopt.acceptable_tol": 1e-9})
-    sol = solver(x0=x0)
+                        "ipopt.tol": 1e-10, "ipopt.constr_viol_tol": 1e-12})
+    sol = solver(x0=np.concatenate([start, x0]), lbg=0.0, ubg=0.0)
     st = solver.stats()
-    pis = np.array(pif(sol["x"])).ravel()
+    pis = np.array(pif(sol["x"][14 * n:])).ravel()  # pi(x*): feasible by construction
     dt, pt = objective(pis, data)
     spec = spec_from_standard(robot.spec, pis, context="the consistent estimate")
     base = K @ pis
