@@ -48,6 +48,10 @@ extern "C" {
 #define casadi_f21 CASADI_PREFIX(f21)
 #define casadi_f22 CASADI_PREFIX(f22)
 #define casadi_f23 CASADI_PREFIX(f23)
+#define casadi_f24 CASADI_PREFIX(f24)
+#define casadi_f25 CASADI_PREFIX(f25)
+#define casadi_f26 CASADI_PREFIX(f26)
+#define casadi_f27 CASADI_PREFIX(f27)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
 #define casadi_f5 CASADI_PREFIX(f5)
@@ -64,6 +68,8 @@ extern "C" {
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
 #define casadi_s5 CASADI_PREFIX(s5)
+#define casadi_s6 CASADI_PREFIX(s6)
+#define casadi_s7 CASADI_PREFIX(s7)
 #define casadi_sq CASADI_PREFIX(sq)
 
 /* Symbol visibility in DLLs */
@@ -123,8 +129,10 @@ static const casadi_int casadi_s0[3] = {4, 1, 1};
 static const casadi_int casadi_s1[3] = {4, 4, 1};
 static const casadi_int casadi_s2[3] = {6, 4, 1};
 static const casadi_int casadi_s3[3] = {1, 1, 1};
-static const casadi_int casadi_s4[3] = {4, 2, 1};
-static const casadi_int casadi_s5[3] = {63, 1, 1};
+static const casadi_int casadi_s4[3] = {4, 56, 1};
+static const casadi_int casadi_s5[3] = {4, 22, 1};
+static const casadi_int casadi_s6[3] = {4, 2, 1};
+static const casadi_int casadi_s7[3] = {63, 1, 1};
 
 /* fk:(q[4])->(T[4x4]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -1472,8 +1480,789 @@ CASADI_SYMBOL_EXPORT int potential_energy_work_bytes(casadi_int *sz_arg, casadi_
   return 0;
 }
 
-/* ik:(pose[4])->(q[4x2],c,r) */
+/* regressor:(q[4],qd[4],qdd[4])->(Y[4x56]) */
 static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  if (res[0]!=0) res[0][2]=a00;
+  if (res[0]!=0) res[0][3]=a00;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  if (res[0]!=0) res[0][6]=a00;
+  if (res[0]!=0) res[0][7]=a00;
+  if (res[0]!=0) res[0][8]=a00;
+  if (res[0]!=0) res[0][9]=a00;
+  if (res[0]!=0) res[0][10]=a00;
+  if (res[0]!=0) res[0][11]=a00;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a00;
+  if (res[0]!=0) res[0][14]=a00;
+  if (res[0]!=0) res[0][15]=a00;
+  if (res[0]!=0) res[0][16]=a00;
+  if (res[0]!=0) res[0][17]=a00;
+  if (res[0]!=0) res[0][18]=a00;
+  if (res[0]!=0) res[0][19]=a00;
+  if (res[0]!=0) res[0][20]=a00;
+  if (res[0]!=0) res[0][21]=a00;
+  if (res[0]!=0) res[0][22]=a00;
+  if (res[0]!=0) res[0][23]=a00;
+  if (res[0]!=0) res[0][24]=a00;
+  if (res[0]!=0) res[0][25]=a00;
+  if (res[0]!=0) res[0][26]=a00;
+  if (res[0]!=0) res[0][27]=a00;
+  if (res[0]!=0) res[0][28]=a00;
+  if (res[0]!=0) res[0][29]=a00;
+  if (res[0]!=0) res[0][30]=a00;
+  if (res[0]!=0) res[0][31]=a00;
+  if (res[0]!=0) res[0][32]=a00;
+  if (res[0]!=0) res[0][33]=a00;
+  if (res[0]!=0) res[0][34]=a00;
+  if (res[0]!=0) res[0][35]=a00;
+  a01=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][36]=a01;
+  if (res[0]!=0) res[0][37]=a00;
+  if (res[0]!=0) res[0][38]=a00;
+  if (res[0]!=0) res[0][39]=a00;
+  if (res[0]!=0) res[0][40]=a01;
+  if (res[0]!=0) res[0][41]=a00;
+  if (res[0]!=0) res[0][42]=a00;
+  if (res[0]!=0) res[0][43]=a00;
+  a02=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][44]=a02;
+  if (res[0]!=0) res[0][45]=a00;
+  if (res[0]!=0) res[0][46]=a00;
+  if (res[0]!=0) res[0][47]=a00;
+  a03=(a00<a02);
+  a04=(a02<a00);
+  a05=(a03-a04);
+  if (res[0]!=0) res[0][48]=a05;
+  if (res[0]!=0) res[0][49]=a00;
+  if (res[0]!=0) res[0][50]=a00;
+  if (res[0]!=0) res[0][51]=a00;
+  a04=(a04+a03);
+  if (res[0]!=0) res[0][52]=a04;
+  if (res[0]!=0) res[0][53]=a00;
+  if (res[0]!=0) res[0][54]=a00;
+  if (res[0]!=0) res[0][55]=a00;
+  a04=2.5000000000000000e-01;
+  a03=arg[0]? arg[0][1] : 0;
+  a05=cos(a03);
+  a05=(a04*a05);
+  a06=(a05*a01);
+  a07=casadi_sq(a02);
+  a03=sin(a03);
+  a04=(a04*a03);
+  a03=(a07*a04);
+  a08=(a06+a03);
+  a09=(a08*a05);
+  a10=(a07*a05);
+  a11=(a04*a01);
+  a12=(a10-a11);
+  a13=(a04*a12);
+  a09=(a09-a13);
+  if (res[0]!=0) res[0][56]=a09;
+  if (res[0]!=0) res[0][57]=a00;
+  if (res[0]!=0) res[0][58]=a00;
+  if (res[0]!=0) res[0][59]=a00;
+  a09=arg[1]? arg[1][1] : 0;
+  a13=casadi_sq(a09);
+  a14=(a07+a13);
+  a15=(2.*a02);
+  a16=(a15*a09);
+  a14=(a14+a16);
+  a17=(a04*a14);
+  a17=(a08-a17);
+  a18=arg[2]? arg[2][1] : 0;
+  a19=(a01+a18);
+  a20=(a19*a05);
+  a20=(a17+a20);
+  if (res[0]!=0) res[0][60]=a20;
+  if (res[0]!=0) res[0][61]=a08;
+  if (res[0]!=0) res[0][62]=a00;
+  if (res[0]!=0) res[0][63]=a00;
+  a20=(a04*a19);
+  a20=(a12-a20);
+  a21=(a14*a05);
+  a21=(a20-a21);
+  if (res[0]!=0) res[0][64]=a21;
+  if (res[0]!=0) res[0][65]=a12;
+  if (res[0]!=0) res[0][66]=a00;
+  if (res[0]!=0) res[0][67]=a00;
+  if (res[0]!=0) res[0][68]=a00;
+  if (res[0]!=0) res[0][69]=a00;
+  if (res[0]!=0) res[0][70]=a00;
+  if (res[0]!=0) res[0][71]=a00;
+  if (res[0]!=0) res[0][72]=a00;
+  if (res[0]!=0) res[0][73]=a00;
+  if (res[0]!=0) res[0][74]=a00;
+  if (res[0]!=0) res[0][75]=a00;
+  if (res[0]!=0) res[0][76]=a00;
+  if (res[0]!=0) res[0][77]=a00;
+  if (res[0]!=0) res[0][78]=a00;
+  if (res[0]!=0) res[0][79]=a00;
+  if (res[0]!=0) res[0][80]=a00;
+  if (res[0]!=0) res[0][81]=a00;
+  if (res[0]!=0) res[0][82]=a00;
+  if (res[0]!=0) res[0][83]=a00;
+  if (res[0]!=0) res[0][84]=a00;
+  if (res[0]!=0) res[0][85]=a00;
+  if (res[0]!=0) res[0][86]=a00;
+  if (res[0]!=0) res[0][87]=a00;
+  if (res[0]!=0) res[0][88]=a00;
+  if (res[0]!=0) res[0][89]=a00;
+  if (res[0]!=0) res[0][90]=a00;
+  if (res[0]!=0) res[0][91]=a00;
+  if (res[0]!=0) res[0][92]=a19;
+  if (res[0]!=0) res[0][93]=a19;
+  if (res[0]!=0) res[0][94]=a00;
+  if (res[0]!=0) res[0][95]=a00;
+  if (res[0]!=0) res[0][96]=a00;
+  if (res[0]!=0) res[0][97]=a18;
+  if (res[0]!=0) res[0][98]=a00;
+  if (res[0]!=0) res[0][99]=a00;
+  if (res[0]!=0) res[0][100]=a00;
+  if (res[0]!=0) res[0][101]=a09;
+  if (res[0]!=0) res[0][102]=a00;
+  if (res[0]!=0) res[0][103]=a00;
+  if (res[0]!=0) res[0][104]=a00;
+  a21=(a00<a09);
+  a22=(a09<a00);
+  a23=(a21-a22);
+  if (res[0]!=0) res[0][105]=a23;
+  if (res[0]!=0) res[0][106]=a00;
+  if (res[0]!=0) res[0][107]=a00;
+  if (res[0]!=0) res[0][108]=a00;
+  a22=(a22+a21);
+  if (res[0]!=0) res[0][109]=a22;
+  if (res[0]!=0) res[0][110]=a00;
+  if (res[0]!=0) res[0][111]=a00;
+  a22=2.0000000000000001e-01;
+  a21=(a05+a22);
+  a01=(a22*a01);
+  a18=(a22*a18);
+  a23=(a01+a18);
+  a08=(a08+a23);
+  a24=(a21*a08);
+  a07=(a22*a07);
+  a13=(a22*a13);
+  a25=(a07+a13);
+  a26=(a22*a16);
+  a25=(a25+a26);
+  a12=(a12+a25);
+  a26=(a04*a12);
+  a24=(a24-a26);
+  if (res[0]!=0) res[0][112]=a24;
+  a24=(a22*a08);
+  if (res[0]!=0) res[0][113]=a24;
+  a24=arg[2]? arg[2][2] : 0;
+  a26=-9.8100000000000005e+00;
+  a26=(a24-a26);
+  if (res[0]!=0) res[0][114]=a26;
+  if (res[0]!=0) res[0][115]=a00;
+  a17=(a17+a23);
+  a23=(a19*a21);
+  a17=(a17+a23);
+  if (res[0]!=0) res[0][116]=a17;
+  a17=(a22*a19);
+  a08=(a08+a17);
+  if (res[0]!=0) res[0][117]=a08;
+  if (res[0]!=0) res[0][118]=a00;
+  if (res[0]!=0) res[0][119]=a00;
+  a20=(a20+a25);
+  a21=(a14*a21);
+  a20=(a20-a21);
+  if (res[0]!=0) res[0][120]=a20;
+  a20=(a22*a14);
+  a12=(a12-a20);
+  if (res[0]!=0) res[0][121]=a12;
+  if (res[0]!=0) res[0][122]=a00;
+  if (res[0]!=0) res[0][123]=a00;
+  if (res[0]!=0) res[0][124]=a00;
+  if (res[0]!=0) res[0][125]=a00;
+  a02=(a02+a09);
+  a12=casadi_sq(a02);
+  a12=(a12-a14);
+  if (res[0]!=0) res[0][126]=a12;
+  if (res[0]!=0) res[0][127]=a00;
+  if (res[0]!=0) res[0][128]=a00;
+  if (res[0]!=0) res[0][129]=a00;
+  if (res[0]!=0) res[0][130]=a00;
+  if (res[0]!=0) res[0][131]=a00;
+  if (res[0]!=0) res[0][132]=a00;
+  if (res[0]!=0) res[0][133]=a00;
+  if (res[0]!=0) res[0][134]=a00;
+  if (res[0]!=0) res[0][135]=a00;
+  if (res[0]!=0) res[0][136]=a00;
+  if (res[0]!=0) res[0][137]=a00;
+  if (res[0]!=0) res[0][138]=a00;
+  if (res[0]!=0) res[0][139]=a00;
+  if (res[0]!=0) res[0][140]=a00;
+  if (res[0]!=0) res[0][141]=a00;
+  if (res[0]!=0) res[0][142]=a00;
+  if (res[0]!=0) res[0][143]=a00;
+  if (res[0]!=0) res[0][144]=a00;
+  if (res[0]!=0) res[0][145]=a00;
+  if (res[0]!=0) res[0][146]=a00;
+  if (res[0]!=0) res[0][147]=a00;
+  if (res[0]!=0) res[0][148]=a19;
+  if (res[0]!=0) res[0][149]=a19;
+  if (res[0]!=0) res[0][150]=a00;
+  if (res[0]!=0) res[0][151]=a00;
+  if (res[0]!=0) res[0][152]=a00;
+  if (res[0]!=0) res[0][153]=a00;
+  if (res[0]!=0) res[0][154]=a24;
+  if (res[0]!=0) res[0][155]=a00;
+  if (res[0]!=0) res[0][156]=a00;
+  if (res[0]!=0) res[0][157]=a00;
+  a24=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][158]=a24;
+  if (res[0]!=0) res[0][159]=a00;
+  if (res[0]!=0) res[0][160]=a00;
+  if (res[0]!=0) res[0][161]=a00;
+  a12=(a00<a24);
+  a24=(a24<a00);
+  a20=(a12-a24);
+  if (res[0]!=0) res[0][162]=a20;
+  if (res[0]!=0) res[0][163]=a00;
+  if (res[0]!=0) res[0][164]=a00;
+  if (res[0]!=0) res[0][165]=a00;
+  a24=(a24+a12);
+  if (res[0]!=0) res[0][166]=a24;
+  if (res[0]!=0) res[0][167]=a00;
+  a24=arg[0]? arg[0][3] : 0;
+  a12=cos(a24);
+  a20=(a22*a12);
+  a21=(a12*a05);
+  a21=(a20+a21);
+  a24=sin(a24);
+  a25=(a04*a24);
+  a21=(a21-a25);
+  a25=(a06*a12);
+  a08=(a03*a12);
+  a25=(a25+a08);
+  a08=(a10*a24);
+  a25=(a25+a08);
+  a22=(a22*a24);
+  a08=(a16*a22);
+  a25=(a25+a08);
+  a08=(a01*a12);
+  a25=(a25+a08);
+  a08=(a18*a12);
+  a25=(a25+a08);
+  a08=(a07*a24);
+  a25=(a25+a08);
+  a08=(a13*a24);
+  a25=(a25+a08);
+  a08=(a11*a24);
+  a25=(a25-a08);
+  a08=(a21*a25);
+  a04=(a04*a12);
+  a04=(a22+a04);
+  a05=(a24*a05);
+  a04=(a04+a05);
+  a06=(a06*a24);
+  a03=(a03*a24);
+  a06=(a06+a03);
+  a11=(a11*a12);
+  a06=(a06+a11);
+  a01=(a01*a24);
+  a06=(a06+a01);
+  a18=(a18*a24);
+  a06=(a06+a18);
+  a10=(a10*a12);
+  a06=(a06-a10);
+  a16=(a16*a20);
+  a06=(a06-a16);
+  a07=(a07*a12);
+  a06=(a06-a07);
+  a13=(a13*a12);
+  a06=(a06-a13);
+  a13=(a04*a06);
+  a08=(a08+a13);
+  if (res[0]!=0) res[0][168]=a08;
+  a08=(a20*a25);
+  a13=(a22*a06);
+  a08=(a08+a13);
+  if (res[0]!=0) res[0][169]=a08;
+  if (res[0]!=0) res[0][170]=a26;
+  if (res[0]!=0) res[0][171]=a00;
+  a26=arg[2]? arg[2][3] : 0;
+  a19=(a19+a26);
+  a08=(a21*a19);
+  a08=(a25+a08);
+  a13=arg[1]? arg[1][3] : 0;
+  a12=casadi_sq(a13);
+  a14=(a14+a12);
+  a15=(a15*a13);
+  a14=(a14+a15);
+  a09=(2.*a09);
+  a09=(a09*a13);
+  a14=(a14+a09);
+  a09=(a04*a14);
+  a08=(a08-a09);
+  if (res[0]!=0) res[0][172]=a08;
+  a08=(a20*a19);
+  a08=(a25+a08);
+  a09=(a22*a14);
+  a08=(a08-a09);
+  if (res[0]!=0) res[0][173]=a08;
+  if (res[0]!=0) res[0][174]=a00;
+  if (res[0]!=0) res[0][175]=a25;
+  a21=(a21*a14);
+  a21=(a06+a21);
+  a04=(a04*a19);
+  a21=(a21+a04);
+  a21=(-a21);
+  if (res[0]!=0) res[0][176]=a21;
+  a20=(a20*a14);
+  a20=(a06+a20);
+  a22=(a22*a19);
+  a20=(a20+a22);
+  a20=(-a20);
+  if (res[0]!=0) res[0][177]=a20;
+  if (res[0]!=0) res[0][178]=a00;
+  a06=(-a06);
+  if (res[0]!=0) res[0][179]=a06;
+  if (res[0]!=0) res[0][180]=a00;
+  if (res[0]!=0) res[0][181]=a00;
+  a02=(a02+a13);
+  a02=casadi_sq(a02);
+  a02=(a02-a14);
+  if (res[0]!=0) res[0][182]=a02;
+  if (res[0]!=0) res[0][183]=a00;
+  if (res[0]!=0) res[0][184]=a00;
+  if (res[0]!=0) res[0][185]=a00;
+  if (res[0]!=0) res[0][186]=a00;
+  if (res[0]!=0) res[0][187]=a00;
+  if (res[0]!=0) res[0][188]=a00;
+  if (res[0]!=0) res[0][189]=a00;
+  if (res[0]!=0) res[0][190]=a00;
+  if (res[0]!=0) res[0][191]=a00;
+  if (res[0]!=0) res[0][192]=a00;
+  if (res[0]!=0) res[0][193]=a00;
+  if (res[0]!=0) res[0][194]=a00;
+  if (res[0]!=0) res[0][195]=a00;
+  if (res[0]!=0) res[0][196]=a00;
+  if (res[0]!=0) res[0][197]=a00;
+  if (res[0]!=0) res[0][198]=a00;
+  if (res[0]!=0) res[0][199]=a00;
+  if (res[0]!=0) res[0][200]=a00;
+  if (res[0]!=0) res[0][201]=a00;
+  if (res[0]!=0) res[0][202]=a00;
+  if (res[0]!=0) res[0][203]=a00;
+  if (res[0]!=0) res[0][204]=a19;
+  if (res[0]!=0) res[0][205]=a19;
+  if (res[0]!=0) res[0][206]=a00;
+  if (res[0]!=0) res[0][207]=a19;
+  if (res[0]!=0) res[0][208]=a00;
+  if (res[0]!=0) res[0][209]=a00;
+  if (res[0]!=0) res[0][210]=a00;
+  if (res[0]!=0) res[0][211]=a26;
+  if (res[0]!=0) res[0][212]=a00;
+  if (res[0]!=0) res[0][213]=a00;
+  if (res[0]!=0) res[0][214]=a00;
+  if (res[0]!=0) res[0][215]=a13;
+  if (res[0]!=0) res[0][216]=a00;
+  if (res[0]!=0) res[0][217]=a00;
+  if (res[0]!=0) res[0][218]=a00;
+  a26=(a00<a13);
+  a13=(a13<a00);
+  a19=(a26-a13);
+  if (res[0]!=0) res[0][219]=a19;
+  if (res[0]!=0) res[0][220]=a00;
+  if (res[0]!=0) res[0][221]=a00;
+  if (res[0]!=0) res[0][222]=a00;
+  a13=(a13+a26);
+  if (res[0]!=0) res[0][223]=a13;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f11(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int regressor_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void regressor_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void regressor_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void regressor_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int regressor_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int regressor_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real regressor_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* regressor_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* regressor_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Y";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* regressor_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* regressor_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* base_regressor:(q[4],qd[4],qdd[4])->(Yb[4x22]) */
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26;
+  a00=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=0.;
+  if (res[0]!=0) res[0][1]=a01;
+  if (res[0]!=0) res[0][2]=a01;
+  if (res[0]!=0) res[0][3]=a01;
+  a02=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][4]=a02;
+  if (res[0]!=0) res[0][5]=a01;
+  if (res[0]!=0) res[0][6]=a01;
+  if (res[0]!=0) res[0][7]=a01;
+  a03=(a01<a02);
+  a04=(a02<a01);
+  a05=(a03-a04);
+  if (res[0]!=0) res[0][8]=a05;
+  if (res[0]!=0) res[0][9]=a01;
+  if (res[0]!=0) res[0][10]=a01;
+  if (res[0]!=0) res[0][11]=a01;
+  a04=(a04+a03);
+  if (res[0]!=0) res[0][12]=a04;
+  if (res[0]!=0) res[0][13]=a01;
+  if (res[0]!=0) res[0][14]=a01;
+  if (res[0]!=0) res[0][15]=a01;
+  a04=2.5000000000000000e-01;
+  a03=arg[0]? arg[0][1] : 0;
+  a05=cos(a03);
+  a06=(a04*a05);
+  a07=(a06*a00);
+  a03=sin(a03);
+  a03=(a04*a03);
+  a08=casadi_sq(a02);
+  a09=(a03*a08);
+  a10=(a07+a09);
+  a11=arg[2]? arg[2][1] : 0;
+  a12=(a00+a11);
+  a13=(a12*a06);
+  a13=(a10+a13);
+  a14=arg[1]? arg[1][1] : 0;
+  a15=casadi_sq(a14);
+  a16=(a08+a15);
+  a17=(2.*a02);
+  a18=(a17*a14);
+  a16=(a16+a18);
+  a19=(a03*a16);
+  a13=(a13-a19);
+  if (res[0]!=0) res[0][16]=a13;
+  if (res[0]!=0) res[0][17]=a10;
+  if (res[0]!=0) res[0][18]=a01;
+  if (res[0]!=0) res[0][19]=a01;
+  a10=(a06*a08);
+  a13=(a03*a00);
+  a19=(a10-a13);
+  a20=(a03*a12);
+  a20=(a19-a20);
+  a21=(a06*a16);
+  a20=(a20-a21);
+  if (res[0]!=0) res[0][20]=a20;
+  if (res[0]!=0) res[0][21]=a19;
+  if (res[0]!=0) res[0][22]=a01;
+  if (res[0]!=0) res[0][23]=a01;
+  if (res[0]!=0) res[0][24]=a12;
+  if (res[0]!=0) res[0][25]=a12;
+  if (res[0]!=0) res[0][26]=a01;
+  if (res[0]!=0) res[0][27]=a01;
+  if (res[0]!=0) res[0][28]=a01;
+  if (res[0]!=0) res[0][29]=a11;
+  if (res[0]!=0) res[0][30]=a01;
+  if (res[0]!=0) res[0][31]=a01;
+  if (res[0]!=0) res[0][32]=a01;
+  if (res[0]!=0) res[0][33]=a14;
+  if (res[0]!=0) res[0][34]=a01;
+  if (res[0]!=0) res[0][35]=a01;
+  if (res[0]!=0) res[0][36]=a01;
+  a19=(a01<a14);
+  a20=(a14<a01);
+  a21=(a19-a20);
+  if (res[0]!=0) res[0][37]=a21;
+  if (res[0]!=0) res[0][38]=a01;
+  if (res[0]!=0) res[0][39]=a01;
+  if (res[0]!=0) res[0][40]=a01;
+  a20=(a20+a19);
+  if (res[0]!=0) res[0][41]=a20;
+  if (res[0]!=0) res[0][42]=a01;
+  if (res[0]!=0) res[0][43]=a01;
+  if (res[0]!=0) res[0][44]=a01;
+  if (res[0]!=0) res[0][45]=a01;
+  a20=arg[2]? arg[2][2] : 0;
+  if (res[0]!=0) res[0][46]=a20;
+  if (res[0]!=0) res[0][47]=a01;
+  if (res[0]!=0) res[0][48]=a01;
+  if (res[0]!=0) res[0][49]=a01;
+  a20=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][50]=a20;
+  if (res[0]!=0) res[0][51]=a01;
+  if (res[0]!=0) res[0][52]=a01;
+  if (res[0]!=0) res[0][53]=a01;
+  a19=(a01<a20);
+  a20=(a20<a01);
+  a21=(a19-a20);
+  if (res[0]!=0) res[0][54]=a21;
+  if (res[0]!=0) res[0][55]=a01;
+  if (res[0]!=0) res[0][56]=a01;
+  if (res[0]!=0) res[0][57]=a01;
+  a20=(a20+a19);
+  if (res[0]!=0) res[0][58]=a20;
+  if (res[0]!=0) res[0][59]=a01;
+  a20=arg[0]? arg[0][3] : 0;
+  a19=cos(a20);
+  a21=(a07*a19);
+  a22=(a09*a19);
+  a21=(a21+a22);
+  a20=sin(a20);
+  a10=(a10*a20);
+  a21=(a21+a10);
+  a10=2.0000000000000001e-01;
+  a22=(a10*a19);
+  a23=(a22*a00);
+  a21=(a21+a23);
+  a23=(a22*a11);
+  a21=(a21+a23);
+  a23=(a10*a20);
+  a24=(a23*a08);
+  a21=(a21+a24);
+  a24=(a23*a15);
+  a21=(a21+a24);
+  a18=(a23*a18);
+  a21=(a21+a18);
+  a18=(a13*a20);
+  a21=(a21-a18);
+  a18=arg[2]? arg[2][3] : 0;
+  a12=(a12+a18);
+  a24=(a19*a06);
+  a24=(a22+a24);
+  a25=(a03*a20);
+  a24=(a24-a25);
+  a25=(a12*a24);
+  a25=(a21+a25);
+  a03=(a03*a19);
+  a03=(a23+a03);
+  a06=(a20*a06);
+  a03=(a03+a06);
+  a06=arg[1]? arg[1][3] : 0;
+  a26=casadi_sq(a06);
+  a16=(a16+a26);
+  a17=(a17*a06);
+  a16=(a16+a17);
+  a17=(2.*a14);
+  a17=(a17*a06);
+  a16=(a16+a17);
+  a17=(a03*a16);
+  a25=(a25-a17);
+  if (res[0]!=0) res[0][60]=a25;
+  a25=(a12*a22);
+  a25=(a21+a25);
+  a17=(a23*a16);
+  a25=(a25-a17);
+  if (res[0]!=0) res[0][61]=a25;
+  if (res[0]!=0) res[0][62]=a01;
+  if (res[0]!=0) res[0][63]=a21;
+  a07=(a07*a20);
+  a09=(a09*a20);
+  a07=(a07+a09);
+  a13=(a13*a19);
+  a07=(a07+a13);
+  a00=(a23*a00);
+  a07=(a07+a00);
+  a11=(a23*a11);
+  a07=(a07+a11);
+  a11=(a19*a08);
+  a11=(a10*a11);
+  a07=(a07-a11);
+  a15=(a19*a15);
+  a10=(a10*a15);
+  a07=(a07-a10);
+  a05=(a05*a19);
+  a05=(a05*a08);
+  a04=(a04*a05);
+  a07=(a07-a04);
+  a04=4.0000000000000002e-01;
+  a04=(a04*a19);
+  a04=(a04*a02);
+  a04=(a04*a14);
+  a07=(a07-a04);
+  a03=(a12*a03);
+  a03=(a07+a03);
+  a24=(a24*a16);
+  a03=(a03+a24);
+  a03=(-a03);
+  if (res[0]!=0) res[0][64]=a03;
+  a23=(a12*a23);
+  a23=(a07+a23);
+  a22=(a22*a16);
+  a23=(a23+a22);
+  a23=(-a23);
+  if (res[0]!=0) res[0][65]=a23;
+  if (res[0]!=0) res[0][66]=a01;
+  a07=(-a07);
+  if (res[0]!=0) res[0][67]=a07;
+  if (res[0]!=0) res[0][68]=a12;
+  if (res[0]!=0) res[0][69]=a12;
+  if (res[0]!=0) res[0][70]=a01;
+  if (res[0]!=0) res[0][71]=a12;
+  if (res[0]!=0) res[0][72]=a01;
+  if (res[0]!=0) res[0][73]=a01;
+  if (res[0]!=0) res[0][74]=a01;
+  if (res[0]!=0) res[0][75]=a18;
+  if (res[0]!=0) res[0][76]=a01;
+  if (res[0]!=0) res[0][77]=a01;
+  if (res[0]!=0) res[0][78]=a01;
+  if (res[0]!=0) res[0][79]=a06;
+  if (res[0]!=0) res[0][80]=a01;
+  if (res[0]!=0) res[0][81]=a01;
+  if (res[0]!=0) res[0][82]=a01;
+  a18=(a01<a06);
+  a06=(a06<a01);
+  a12=(a18-a06);
+  if (res[0]!=0) res[0][83]=a12;
+  if (res[0]!=0) res[0][84]=a01;
+  if (res[0]!=0) res[0][85]=a01;
+  if (res[0]!=0) res[0][86]=a01;
+  a06=(a06+a18);
+  if (res[0]!=0) res[0][87]=a06;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f12(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int base_regressor_n_in(void) { return 3;}
+
+CASADI_SYMBOL_EXPORT casadi_int base_regressor_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real base_regressor_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* base_regressor_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* base_regressor_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Yb";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* base_regressor_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* base_regressor_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* ik:(pose[4])->(q[4x2],c,r) */
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=arg[0]? arg[0][1] : 0;
   a1=arg[0]? arg[0][0] : 0;
@@ -1531,7 +2320,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int ik_checkout(void) {
@@ -1582,7 +2371,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* ik_sparsity_in(casadi_int i) {
 
 CASADI_SYMBOL_EXPORT const casadi_int* ik_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return casadi_s4;
+    case 0: return casadi_s6;
     case 1: return casadi_s3;
     case 2: return casadi_s3;
     default: return 0;
@@ -1606,7 +2395,7 @@ CASADI_SYMBOL_EXPORT int ik_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, c
 }
 
 /* fk_p:(q[4],p[63])->(T[4x4]) */
-static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6;
   a0=arg[0]? arg[0][0] : 0;
   a1=arg[0]? arg[0][1] : 0;
@@ -1653,7 +2442,7 @@ static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int fk_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f12(arg, res, iw, w, mem);
+  return casadi_f14(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int fk_p_checkout(void) {
@@ -1697,7 +2486,7 @@ CASADI_SYMBOL_EXPORT const char* fk_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* fk_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -1726,7 +2515,7 @@ CASADI_SYMBOL_EXPORT int fk_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res,
 }
 
 /* link_frames_p:(q[4],p[63])->(T0[4x4],T1[4x4],T2[4x4],T3[4x4],T4[4x4]) */
-static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=1.;
   if (res[0]!=0) res[0][0]=a0;
@@ -1841,7 +2630,7 @@ static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int link_frames_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f13(arg, res, iw, w, mem);
+  return casadi_f15(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int link_frames_p_checkout(void) {
@@ -1889,7 +2678,7 @@ CASADI_SYMBOL_EXPORT const char* link_frames_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* link_frames_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -1922,7 +2711,7 @@ CASADI_SYMBOL_EXPORT int link_frames_p_work_bytes(casadi_int *sz_arg, casadi_int
 }
 
 /* jacobian_p:(q[4],p[63])->(J[6x4]) */
-static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5;
   a0=2.0000000000000001e-01;
   a1=arg[0]? arg[0][0] : 0;
@@ -1971,7 +2760,7 @@ static int casadi_f14(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int jacobian_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f14(arg, res, iw, w, mem);
+  return casadi_f16(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int jacobian_p_checkout(void) {
@@ -2015,7 +2804,7 @@ CASADI_SYMBOL_EXPORT const char* jacobian_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* jacobian_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -2044,7 +2833,7 @@ CASADI_SYMBOL_EXPORT int jacobian_p_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* mass_matrix_p:(q[4],p[63])->(M[4x4]) */
-static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -2253,7 +3042,7 @@ static int casadi_f15(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int mass_matrix_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f15(arg, res, iw, w, mem);
+  return casadi_f17(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int mass_matrix_p_checkout(void) {
@@ -2297,7 +3086,7 @@ CASADI_SYMBOL_EXPORT const char* mass_matrix_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* mass_matrix_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -2326,7 +3115,7 @@ CASADI_SYMBOL_EXPORT int mass_matrix_p_work_bytes(casadi_int *sz_arg, casadi_int
 }
 
 /* coriolis_p:(q[4],qd[4],p[63])->(C[4x4]) */
-static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25;
@@ -2471,7 +3260,7 @@ static int casadi_f16(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int coriolis_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f16(arg, res, iw, w, mem);
+  return casadi_f18(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int coriolis_p_checkout(void) {
@@ -2517,7 +3306,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* coriolis_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
-    case 2: return casadi_s5;
+    case 2: return casadi_s7;
     default: return 0;
   }
 }
@@ -2546,7 +3335,7 @@ CASADI_SYMBOL_EXPORT int coriolis_p_work_bytes(casadi_int *sz_arg, casadi_int* s
 }
 
 /* gravity_torque_p:(q[4],p[63])->(G[4]) */
-static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18;
   a00=arg[1]? arg[1][60] : 0;
@@ -2658,7 +3447,7 @@ static int casadi_f17(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int gravity_torque_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f17(arg, res, iw, w, mem);
+  return casadi_f19(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int gravity_torque_p_checkout(void) {
@@ -2702,7 +3491,7 @@ CASADI_SYMBOL_EXPORT const char* gravity_torque_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* gravity_torque_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -2731,7 +3520,7 @@ CASADI_SYMBOL_EXPORT int gravity_torque_p_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* friction_torque_p:(qd[4],p[63])->(F[4]) */
-static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4;
   a0=arg[1]? arg[1][14] : 0;
   a1=arg[0]? arg[0][0] : 0;
@@ -2806,7 +3595,7 @@ static int casadi_f18(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int friction_torque_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f18(arg, res, iw, w, mem);
+  return casadi_f20(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int friction_torque_p_checkout(void) {
@@ -2850,7 +3639,7 @@ CASADI_SYMBOL_EXPORT const char* friction_torque_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* friction_torque_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -2879,7 +3668,7 @@ CASADI_SYMBOL_EXPORT int friction_torque_p_work_bytes(casadi_int *sz_arg, casadi
 }
 
 /* inverse_dynamics_p:(q[4],qd[4],qdd[4],p[63])->(tau[4]) */
-static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -3347,7 +4136,7 @@ static int casadi_f19(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int inverse_dynamics_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f19(arg, res, iw, w, mem);
+  return casadi_f21(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int inverse_dynamics_p_checkout(void) {
@@ -3395,7 +4184,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* inverse_dynamics_p_sparsity_in(casadi_int
     case 0: return casadi_s0;
     case 1: return casadi_s0;
     case 2: return casadi_s0;
-    case 3: return casadi_s5;
+    case 3: return casadi_s7;
     default: return 0;
   }
 }
@@ -3424,7 +4213,7 @@ CASADI_SYMBOL_EXPORT int inverse_dynamics_p_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* forward_dynamics_p:(q[4],qd[4],tau[4],p[63])->(qdd[4]) */
-static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -3905,7 +4694,7 @@ static int casadi_f20(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int forward_dynamics_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f20(arg, res, iw, w, mem);
+  return casadi_f22(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int forward_dynamics_p_checkout(void) {
@@ -3953,7 +4742,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* forward_dynamics_p_sparsity_in(casadi_int
     case 0: return casadi_s0;
     case 1: return casadi_s0;
     case 2: return casadi_s0;
-    case 3: return casadi_s5;
+    case 3: return casadi_s7;
     default: return 0;
   }
 }
@@ -3982,7 +4771,7 @@ CASADI_SYMBOL_EXPORT int forward_dynamics_p_work_bytes(casadi_int *sz_arg, casad
 }
 
 /* kinetic_energy_p:(q[4],qd[4],p[63])->(KE) */
-static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
@@ -4210,7 +4999,7 @@ static int casadi_f21(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int kinetic_energy_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f21(arg, res, iw, w, mem);
+  return casadi_f23(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int kinetic_energy_p_checkout(void) {
@@ -4256,7 +5045,7 @@ CASADI_SYMBOL_EXPORT const casadi_int* kinetic_energy_p_sparsity_in(casadi_int i
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
-    case 2: return casadi_s5;
+    case 2: return casadi_s7;
     default: return 0;
   }
 }
@@ -4285,7 +5074,7 @@ CASADI_SYMBOL_EXPORT int kinetic_energy_p_work_bytes(casadi_int *sz_arg, casadi_
 }
 
 /* potential_energy_p:(q[4],p[63])->(PE) */
-static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f24(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
   casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
   casadi_real a24, a25, a26;
@@ -4425,7 +5214,7 @@ static int casadi_f22(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int potential_energy_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f22(arg, res, iw, w, mem);
+  return casadi_f24(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int potential_energy_p_checkout(void) {
@@ -4469,7 +5258,7 @@ CASADI_SYMBOL_EXPORT const char* potential_energy_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* potential_energy_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
@@ -4497,8 +5286,916 @@ CASADI_SYMBOL_EXPORT int potential_energy_p_work_bytes(casadi_int *sz_arg, casad
   return 0;
 }
 
+/* regressor_p:(q[4],qd[4],qdd[4],p[63])->(Y[4x56]) */
+static int casadi_f25(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  if (res[0]!=0) res[0][2]=a00;
+  if (res[0]!=0) res[0][3]=a00;
+  a01=arg[0]? arg[0][0] : 0;
+  a02=sin(a01);
+  a03=arg[3]? arg[3][60] : 0;
+  a04=(a02*a03);
+  a01=cos(a01);
+  a05=arg[3]? arg[3][61] : 0;
+  a06=(a01*a05);
+  a07=(a04-a06);
+  if (res[0]!=0) res[0][4]=a07;
+  if (res[0]!=0) res[0][5]=a00;
+  if (res[0]!=0) res[0][6]=a00;
+  if (res[0]!=0) res[0][7]=a00;
+  a01=(a01*a03);
+  a02=(a02*a05);
+  a05=(a01+a02);
+  if (res[0]!=0) res[0][8]=a05;
+  if (res[0]!=0) res[0][9]=a00;
+  if (res[0]!=0) res[0][10]=a00;
+  if (res[0]!=0) res[0][11]=a00;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a00;
+  if (res[0]!=0) res[0][14]=a00;
+  if (res[0]!=0) res[0][15]=a00;
+  if (res[0]!=0) res[0][16]=a00;
+  if (res[0]!=0) res[0][17]=a00;
+  if (res[0]!=0) res[0][18]=a00;
+  if (res[0]!=0) res[0][19]=a00;
+  if (res[0]!=0) res[0][20]=a00;
+  if (res[0]!=0) res[0][21]=a00;
+  if (res[0]!=0) res[0][22]=a00;
+  if (res[0]!=0) res[0][23]=a00;
+  if (res[0]!=0) res[0][24]=a00;
+  if (res[0]!=0) res[0][25]=a00;
+  if (res[0]!=0) res[0][26]=a00;
+  if (res[0]!=0) res[0][27]=a00;
+  if (res[0]!=0) res[0][28]=a00;
+  if (res[0]!=0) res[0][29]=a00;
+  if (res[0]!=0) res[0][30]=a00;
+  if (res[0]!=0) res[0][31]=a00;
+  if (res[0]!=0) res[0][32]=a00;
+  if (res[0]!=0) res[0][33]=a00;
+  if (res[0]!=0) res[0][34]=a00;
+  if (res[0]!=0) res[0][35]=a00;
+  a05=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][36]=a05;
+  if (res[0]!=0) res[0][37]=a00;
+  if (res[0]!=0) res[0][38]=a00;
+  if (res[0]!=0) res[0][39]=a00;
+  if (res[0]!=0) res[0][40]=a05;
+  if (res[0]!=0) res[0][41]=a00;
+  if (res[0]!=0) res[0][42]=a00;
+  if (res[0]!=0) res[0][43]=a00;
+  a03=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][44]=a03;
+  if (res[0]!=0) res[0][45]=a00;
+  if (res[0]!=0) res[0][46]=a00;
+  if (res[0]!=0) res[0][47]=a00;
+  a07=(a00<a03);
+  a08=(a03<a00);
+  a09=(a07-a08);
+  if (res[0]!=0) res[0][48]=a09;
+  if (res[0]!=0) res[0][49]=a00;
+  if (res[0]!=0) res[0][50]=a00;
+  if (res[0]!=0) res[0][51]=a00;
+  a08=(a08+a07);
+  if (res[0]!=0) res[0][52]=a08;
+  if (res[0]!=0) res[0][53]=a00;
+  if (res[0]!=0) res[0][54]=a00;
+  if (res[0]!=0) res[0][55]=a00;
+  a08=2.5000000000000000e-01;
+  a07=arg[0]? arg[0][1] : 0;
+  a09=cos(a07);
+  a10=(a08*a09);
+  a11=(a10*a05);
+  a12=(a04*a09);
+  a13=(a11+a12);
+  a07=sin(a07);
+  a14=(a07*a01);
+  a13=(a13+a14);
+  a15=(a07*a02);
+  a13=(a13+a15);
+  a16=casadi_sq(a03);
+  a08=(a08*a07);
+  a17=(a16*a08);
+  a13=(a13+a17);
+  a18=(a06*a09);
+  a13=(a13-a18);
+  a19=(a13*a10);
+  a01=(a01*a09);
+  a02=(a02*a09);
+  a09=(a01+a02);
+  a06=(a07*a06);
+  a09=(a09+a06);
+  a20=(a16*a10);
+  a09=(a09+a20);
+  a21=(a08*a05);
+  a09=(a09-a21);
+  a04=(a04*a07);
+  a09=(a09-a04);
+  a07=(a08*a09);
+  a19=(a19-a07);
+  if (res[0]!=0) res[0][56]=a19;
+  if (res[0]!=0) res[0][57]=a00;
+  if (res[0]!=0) res[0][58]=a00;
+  if (res[0]!=0) res[0][59]=a00;
+  a19=arg[1]? arg[1][1] : 0;
+  a07=casadi_sq(a19);
+  a22=(a16+a07);
+  a23=(2.*a03);
+  a24=(a23*a19);
+  a22=(a22+a24);
+  a25=(a08*a22);
+  a25=(a13-a25);
+  a26=arg[2]? arg[2][1] : 0;
+  a27=(a05+a26);
+  a28=(a27*a10);
+  a28=(a25+a28);
+  if (res[0]!=0) res[0][60]=a28;
+  if (res[0]!=0) res[0][61]=a13;
+  if (res[0]!=0) res[0][62]=a00;
+  if (res[0]!=0) res[0][63]=a00;
+  a28=(a08*a27);
+  a28=(a09-a28);
+  a29=(a22*a10);
+  a29=(a28-a29);
+  if (res[0]!=0) res[0][64]=a29;
+  if (res[0]!=0) res[0][65]=a09;
+  if (res[0]!=0) res[0][66]=a00;
+  if (res[0]!=0) res[0][67]=a00;
+  if (res[0]!=0) res[0][68]=a00;
+  if (res[0]!=0) res[0][69]=a00;
+  if (res[0]!=0) res[0][70]=a00;
+  if (res[0]!=0) res[0][71]=a00;
+  if (res[0]!=0) res[0][72]=a00;
+  if (res[0]!=0) res[0][73]=a00;
+  if (res[0]!=0) res[0][74]=a00;
+  if (res[0]!=0) res[0][75]=a00;
+  if (res[0]!=0) res[0][76]=a00;
+  if (res[0]!=0) res[0][77]=a00;
+  if (res[0]!=0) res[0][78]=a00;
+  if (res[0]!=0) res[0][79]=a00;
+  if (res[0]!=0) res[0][80]=a00;
+  if (res[0]!=0) res[0][81]=a00;
+  if (res[0]!=0) res[0][82]=a00;
+  if (res[0]!=0) res[0][83]=a00;
+  if (res[0]!=0) res[0][84]=a00;
+  if (res[0]!=0) res[0][85]=a00;
+  if (res[0]!=0) res[0][86]=a00;
+  if (res[0]!=0) res[0][87]=a00;
+  if (res[0]!=0) res[0][88]=a00;
+  if (res[0]!=0) res[0][89]=a00;
+  if (res[0]!=0) res[0][90]=a00;
+  if (res[0]!=0) res[0][91]=a00;
+  if (res[0]!=0) res[0][92]=a27;
+  if (res[0]!=0) res[0][93]=a27;
+  if (res[0]!=0) res[0][94]=a00;
+  if (res[0]!=0) res[0][95]=a00;
+  if (res[0]!=0) res[0][96]=a00;
+  if (res[0]!=0) res[0][97]=a26;
+  if (res[0]!=0) res[0][98]=a00;
+  if (res[0]!=0) res[0][99]=a00;
+  if (res[0]!=0) res[0][100]=a00;
+  if (res[0]!=0) res[0][101]=a19;
+  if (res[0]!=0) res[0][102]=a00;
+  if (res[0]!=0) res[0][103]=a00;
+  if (res[0]!=0) res[0][104]=a00;
+  a29=(a00<a19);
+  a30=(a19<a00);
+  a31=(a29-a30);
+  if (res[0]!=0) res[0][105]=a31;
+  if (res[0]!=0) res[0][106]=a00;
+  if (res[0]!=0) res[0][107]=a00;
+  if (res[0]!=0) res[0][108]=a00;
+  a30=(a30+a29);
+  if (res[0]!=0) res[0][109]=a30;
+  if (res[0]!=0) res[0][110]=a00;
+  if (res[0]!=0) res[0][111]=a00;
+  a30=2.0000000000000001e-01;
+  a29=(a10+a30);
+  a05=(a30*a05);
+  a26=(a30*a26);
+  a31=(a05+a26);
+  a13=(a13+a31);
+  a32=(a29*a13);
+  a16=(a30*a16);
+  a07=(a30*a07);
+  a33=(a16+a07);
+  a34=(a30*a24);
+  a33=(a33+a34);
+  a09=(a09+a33);
+  a34=(a08*a09);
+  a32=(a32-a34);
+  if (res[0]!=0) res[0][112]=a32;
+  a32=(a30*a13);
+  if (res[0]!=0) res[0][113]=a32;
+  a32=arg[2]? arg[2][2] : 0;
+  a34=arg[3]? arg[3][62] : 0;
+  a34=(a32-a34);
+  if (res[0]!=0) res[0][114]=a34;
+  if (res[0]!=0) res[0][115]=a00;
+  a25=(a25+a31);
+  a31=(a27*a29);
+  a25=(a25+a31);
+  if (res[0]!=0) res[0][116]=a25;
+  a25=(a30*a27);
+  a13=(a13+a25);
+  if (res[0]!=0) res[0][117]=a13;
+  if (res[0]!=0) res[0][118]=a00;
+  if (res[0]!=0) res[0][119]=a00;
+  a28=(a28+a33);
+  a29=(a22*a29);
+  a28=(a28-a29);
+  if (res[0]!=0) res[0][120]=a28;
+  a28=(a30*a22);
+  a09=(a09-a28);
+  if (res[0]!=0) res[0][121]=a09;
+  if (res[0]!=0) res[0][122]=a00;
+  if (res[0]!=0) res[0][123]=a00;
+  if (res[0]!=0) res[0][124]=a00;
+  if (res[0]!=0) res[0][125]=a00;
+  a03=(a03+a19);
+  a09=casadi_sq(a03);
+  a09=(a09-a22);
+  if (res[0]!=0) res[0][126]=a09;
+  if (res[0]!=0) res[0][127]=a00;
+  if (res[0]!=0) res[0][128]=a00;
+  if (res[0]!=0) res[0][129]=a00;
+  if (res[0]!=0) res[0][130]=a00;
+  if (res[0]!=0) res[0][131]=a00;
+  if (res[0]!=0) res[0][132]=a00;
+  if (res[0]!=0) res[0][133]=a00;
+  if (res[0]!=0) res[0][134]=a00;
+  if (res[0]!=0) res[0][135]=a00;
+  if (res[0]!=0) res[0][136]=a00;
+  if (res[0]!=0) res[0][137]=a00;
+  if (res[0]!=0) res[0][138]=a00;
+  if (res[0]!=0) res[0][139]=a00;
+  if (res[0]!=0) res[0][140]=a00;
+  if (res[0]!=0) res[0][141]=a00;
+  if (res[0]!=0) res[0][142]=a00;
+  if (res[0]!=0) res[0][143]=a00;
+  if (res[0]!=0) res[0][144]=a00;
+  if (res[0]!=0) res[0][145]=a00;
+  if (res[0]!=0) res[0][146]=a00;
+  if (res[0]!=0) res[0][147]=a00;
+  if (res[0]!=0) res[0][148]=a27;
+  if (res[0]!=0) res[0][149]=a27;
+  if (res[0]!=0) res[0][150]=a00;
+  if (res[0]!=0) res[0][151]=a00;
+  if (res[0]!=0) res[0][152]=a00;
+  if (res[0]!=0) res[0][153]=a00;
+  if (res[0]!=0) res[0][154]=a32;
+  if (res[0]!=0) res[0][155]=a00;
+  if (res[0]!=0) res[0][156]=a00;
+  if (res[0]!=0) res[0][157]=a00;
+  a32=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][158]=a32;
+  if (res[0]!=0) res[0][159]=a00;
+  if (res[0]!=0) res[0][160]=a00;
+  if (res[0]!=0) res[0][161]=a00;
+  a09=(a00<a32);
+  a32=(a32<a00);
+  a28=(a09-a32);
+  if (res[0]!=0) res[0][162]=a28;
+  if (res[0]!=0) res[0][163]=a00;
+  if (res[0]!=0) res[0][164]=a00;
+  if (res[0]!=0) res[0][165]=a00;
+  a32=(a32+a09);
+  if (res[0]!=0) res[0][166]=a32;
+  if (res[0]!=0) res[0][167]=a00;
+  a32=arg[0]? arg[0][3] : 0;
+  a09=cos(a32);
+  a28=(a30*a09);
+  a29=(a09*a10);
+  a29=(a28+a29);
+  a32=sin(a32);
+  a33=(a08*a32);
+  a29=(a29-a33);
+  a33=(a11*a09);
+  a13=(a12*a09);
+  a33=(a33+a13);
+  a13=(a14*a09);
+  a33=(a33+a13);
+  a13=(a15*a09);
+  a33=(a33+a13);
+  a13=(a17*a09);
+  a33=(a33+a13);
+  a13=(a01*a32);
+  a33=(a33+a13);
+  a13=(a02*a32);
+  a33=(a33+a13);
+  a13=(a06*a32);
+  a33=(a33+a13);
+  a13=(a20*a32);
+  a33=(a33+a13);
+  a30=(a30*a32);
+  a13=(a24*a30);
+  a33=(a33+a13);
+  a13=(a05*a09);
+  a33=(a33+a13);
+  a13=(a26*a09);
+  a33=(a33+a13);
+  a13=(a16*a32);
+  a33=(a33+a13);
+  a13=(a07*a32);
+  a33=(a33+a13);
+  a13=(a18*a09);
+  a33=(a33-a13);
+  a13=(a21*a32);
+  a33=(a33-a13);
+  a13=(a04*a32);
+  a33=(a33-a13);
+  a13=(a29*a33);
+  a08=(a08*a09);
+  a08=(a30+a08);
+  a10=(a32*a10);
+  a08=(a08+a10);
+  a11=(a11*a32);
+  a12=(a12*a32);
+  a11=(a11+a12);
+  a14=(a14*a32);
+  a11=(a11+a14);
+  a15=(a15*a32);
+  a11=(a11+a15);
+  a17=(a17*a32);
+  a11=(a11+a17);
+  a21=(a21*a09);
+  a11=(a11+a21);
+  a04=(a04*a09);
+  a11=(a11+a04);
+  a05=(a05*a32);
+  a11=(a11+a05);
+  a26=(a26*a32);
+  a11=(a11+a26);
+  a18=(a18*a32);
+  a11=(a11-a18);
+  a01=(a01*a09);
+  a11=(a11-a01);
+  a02=(a02*a09);
+  a11=(a11-a02);
+  a06=(a06*a09);
+  a11=(a11-a06);
+  a20=(a20*a09);
+  a11=(a11-a20);
+  a24=(a24*a28);
+  a11=(a11-a24);
+  a16=(a16*a09);
+  a11=(a11-a16);
+  a07=(a07*a09);
+  a11=(a11-a07);
+  a07=(a08*a11);
+  a13=(a13+a07);
+  if (res[0]!=0) res[0][168]=a13;
+  a13=(a28*a33);
+  a07=(a30*a11);
+  a13=(a13+a07);
+  if (res[0]!=0) res[0][169]=a13;
+  if (res[0]!=0) res[0][170]=a34;
+  if (res[0]!=0) res[0][171]=a00;
+  a34=arg[2]? arg[2][3] : 0;
+  a27=(a27+a34);
+  a13=(a29*a27);
+  a13=(a33+a13);
+  a07=arg[1]? arg[1][3] : 0;
+  a09=casadi_sq(a07);
+  a22=(a22+a09);
+  a23=(a23*a07);
+  a22=(a22+a23);
+  a19=(2.*a19);
+  a19=(a19*a07);
+  a22=(a22+a19);
+  a19=(a08*a22);
+  a13=(a13-a19);
+  if (res[0]!=0) res[0][172]=a13;
+  a13=(a28*a27);
+  a13=(a33+a13);
+  a19=(a30*a22);
+  a13=(a13-a19);
+  if (res[0]!=0) res[0][173]=a13;
+  if (res[0]!=0) res[0][174]=a00;
+  if (res[0]!=0) res[0][175]=a33;
+  a29=(a29*a22);
+  a29=(a11+a29);
+  a08=(a08*a27);
+  a29=(a29+a08);
+  a29=(-a29);
+  if (res[0]!=0) res[0][176]=a29;
+  a28=(a28*a22);
+  a28=(a11+a28);
+  a30=(a30*a27);
+  a28=(a28+a30);
+  a28=(-a28);
+  if (res[0]!=0) res[0][177]=a28;
+  if (res[0]!=0) res[0][178]=a00;
+  a11=(-a11);
+  if (res[0]!=0) res[0][179]=a11;
+  if (res[0]!=0) res[0][180]=a00;
+  if (res[0]!=0) res[0][181]=a00;
+  a03=(a03+a07);
+  a03=casadi_sq(a03);
+  a03=(a03-a22);
+  if (res[0]!=0) res[0][182]=a03;
+  if (res[0]!=0) res[0][183]=a00;
+  if (res[0]!=0) res[0][184]=a00;
+  if (res[0]!=0) res[0][185]=a00;
+  if (res[0]!=0) res[0][186]=a00;
+  if (res[0]!=0) res[0][187]=a00;
+  if (res[0]!=0) res[0][188]=a00;
+  if (res[0]!=0) res[0][189]=a00;
+  if (res[0]!=0) res[0][190]=a00;
+  if (res[0]!=0) res[0][191]=a00;
+  if (res[0]!=0) res[0][192]=a00;
+  if (res[0]!=0) res[0][193]=a00;
+  if (res[0]!=0) res[0][194]=a00;
+  if (res[0]!=0) res[0][195]=a00;
+  if (res[0]!=0) res[0][196]=a00;
+  if (res[0]!=0) res[0][197]=a00;
+  if (res[0]!=0) res[0][198]=a00;
+  if (res[0]!=0) res[0][199]=a00;
+  if (res[0]!=0) res[0][200]=a00;
+  if (res[0]!=0) res[0][201]=a00;
+  if (res[0]!=0) res[0][202]=a00;
+  if (res[0]!=0) res[0][203]=a00;
+  if (res[0]!=0) res[0][204]=a27;
+  if (res[0]!=0) res[0][205]=a27;
+  if (res[0]!=0) res[0][206]=a00;
+  if (res[0]!=0) res[0][207]=a27;
+  if (res[0]!=0) res[0][208]=a00;
+  if (res[0]!=0) res[0][209]=a00;
+  if (res[0]!=0) res[0][210]=a00;
+  if (res[0]!=0) res[0][211]=a34;
+  if (res[0]!=0) res[0][212]=a00;
+  if (res[0]!=0) res[0][213]=a00;
+  if (res[0]!=0) res[0][214]=a00;
+  if (res[0]!=0) res[0][215]=a07;
+  if (res[0]!=0) res[0][216]=a00;
+  if (res[0]!=0) res[0][217]=a00;
+  if (res[0]!=0) res[0][218]=a00;
+  a34=(a00<a07);
+  a07=(a07<a00);
+  a27=(a34-a07);
+  if (res[0]!=0) res[0][219]=a27;
+  if (res[0]!=0) res[0][220]=a00;
+  if (res[0]!=0) res[0][221]=a00;
+  if (res[0]!=0) res[0][222]=a00;
+  a07=(a07+a34);
+  if (res[0]!=0) res[0][223]=a07;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int regressor_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f25(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int regressor_p_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void regressor_p_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void regressor_p_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void regressor_p_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int regressor_p_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int regressor_p_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real regressor_p_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* regressor_p_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    case 3: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* regressor_p_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Y";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* regressor_p_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* regressor_p_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int regressor_p_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int regressor_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* base_regressor_p:(q[4],qd[4],qdd[4],p[63])->(Yb[4x22]) */
+static int casadi_f26(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26, a27, a28, a29, a30, a31, a32, a33, a34, a35;
+  casadi_real a36;
+  a00=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=0.;
+  if (res[0]!=0) res[0][1]=a01;
+  if (res[0]!=0) res[0][2]=a01;
+  if (res[0]!=0) res[0][3]=a01;
+  a02=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][4]=a02;
+  if (res[0]!=0) res[0][5]=a01;
+  if (res[0]!=0) res[0][6]=a01;
+  if (res[0]!=0) res[0][7]=a01;
+  a03=(a01<a02);
+  a04=(a02<a01);
+  a05=(a03-a04);
+  if (res[0]!=0) res[0][8]=a05;
+  if (res[0]!=0) res[0][9]=a01;
+  if (res[0]!=0) res[0][10]=a01;
+  if (res[0]!=0) res[0][11]=a01;
+  a04=(a04+a03);
+  if (res[0]!=0) res[0][12]=a04;
+  if (res[0]!=0) res[0][13]=a01;
+  if (res[0]!=0) res[0][14]=a01;
+  if (res[0]!=0) res[0][15]=a01;
+  a04=2.5000000000000000e-01;
+  a03=arg[0]? arg[0][1] : 0;
+  a05=cos(a03);
+  a06=(a04*a05);
+  a07=(a06*a00);
+  a08=arg[0]? arg[0][0] : 0;
+  a09=sin(a08);
+  a10=(a09*a05);
+  a11=arg[3]? arg[3][60] : 0;
+  a12=(a10*a11);
+  a13=(a07+a12);
+  a03=sin(a03);
+  a08=cos(a08);
+  a14=(a08*a11);
+  a15=(a03*a14);
+  a13=(a13+a15);
+  a16=arg[3]? arg[3][61] : 0;
+  a17=(a03*a16);
+  a18=(a09*a17);
+  a13=(a13+a18);
+  a19=(a04*a03);
+  a20=casadi_sq(a02);
+  a21=(a19*a20);
+  a13=(a13+a21);
+  a22=(a08*a05);
+  a23=(a22*a16);
+  a13=(a13-a23);
+  a24=arg[2]? arg[2][1] : 0;
+  a25=(a00+a24);
+  a26=(a25*a06);
+  a26=(a13+a26);
+  a27=arg[1]? arg[1][1] : 0;
+  a28=casadi_sq(a27);
+  a29=(a20+a28);
+  a30=(2.*a02);
+  a31=(a30*a27);
+  a29=(a29+a31);
+  a32=(a19*a29);
+  a26=(a26-a32);
+  if (res[0]!=0) res[0][16]=a26;
+  if (res[0]!=0) res[0][17]=a13;
+  if (res[0]!=0) res[0][18]=a01;
+  if (res[0]!=0) res[0][19]=a01;
+  a14=(a14*a05);
+  a13=(a10*a16);
+  a26=(a14+a13);
+  a17=(a08*a17);
+  a26=(a26+a17);
+  a32=(a06*a20);
+  a26=(a26+a32);
+  a33=(a19*a00);
+  a26=(a26-a33);
+  a09=(a03*a09);
+  a09=(a09*a11);
+  a26=(a26-a09);
+  a34=(a19*a25);
+  a34=(a26-a34);
+  a35=(a06*a29);
+  a34=(a34-a35);
+  if (res[0]!=0) res[0][20]=a34;
+  if (res[0]!=0) res[0][21]=a26;
+  if (res[0]!=0) res[0][22]=a01;
+  if (res[0]!=0) res[0][23]=a01;
+  if (res[0]!=0) res[0][24]=a25;
+  if (res[0]!=0) res[0][25]=a25;
+  if (res[0]!=0) res[0][26]=a01;
+  if (res[0]!=0) res[0][27]=a01;
+  if (res[0]!=0) res[0][28]=a01;
+  if (res[0]!=0) res[0][29]=a24;
+  if (res[0]!=0) res[0][30]=a01;
+  if (res[0]!=0) res[0][31]=a01;
+  if (res[0]!=0) res[0][32]=a01;
+  if (res[0]!=0) res[0][33]=a27;
+  if (res[0]!=0) res[0][34]=a01;
+  if (res[0]!=0) res[0][35]=a01;
+  if (res[0]!=0) res[0][36]=a01;
+  a26=(a01<a27);
+  a34=(a27<a01);
+  a35=(a26-a34);
+  if (res[0]!=0) res[0][37]=a35;
+  if (res[0]!=0) res[0][38]=a01;
+  if (res[0]!=0) res[0][39]=a01;
+  if (res[0]!=0) res[0][40]=a01;
+  a34=(a34+a26);
+  if (res[0]!=0) res[0][41]=a34;
+  if (res[0]!=0) res[0][42]=a01;
+  if (res[0]!=0) res[0][43]=a01;
+  if (res[0]!=0) res[0][44]=a01;
+  if (res[0]!=0) res[0][45]=a01;
+  a34=arg[2]? arg[2][2] : 0;
+  if (res[0]!=0) res[0][46]=a34;
+  if (res[0]!=0) res[0][47]=a01;
+  if (res[0]!=0) res[0][48]=a01;
+  if (res[0]!=0) res[0][49]=a01;
+  a34=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][50]=a34;
+  if (res[0]!=0) res[0][51]=a01;
+  if (res[0]!=0) res[0][52]=a01;
+  if (res[0]!=0) res[0][53]=a01;
+  a26=(a01<a34);
+  a34=(a34<a01);
+  a35=(a26-a34);
+  if (res[0]!=0) res[0][54]=a35;
+  if (res[0]!=0) res[0][55]=a01;
+  if (res[0]!=0) res[0][56]=a01;
+  if (res[0]!=0) res[0][57]=a01;
+  a34=(a34+a26);
+  if (res[0]!=0) res[0][58]=a34;
+  if (res[0]!=0) res[0][59]=a01;
+  a34=arg[0]? arg[0][3] : 0;
+  a26=cos(a34);
+  a35=(a07*a26);
+  a36=(a12*a26);
+  a35=(a35+a36);
+  a36=(a15*a26);
+  a35=(a35+a36);
+  a36=(a18*a26);
+  a35=(a35+a36);
+  a36=(a21*a26);
+  a35=(a35+a36);
+  a34=sin(a34);
+  a14=(a14*a34);
+  a35=(a35+a14);
+  a13=(a13*a34);
+  a35=(a35+a13);
+  a17=(a17*a34);
+  a35=(a35+a17);
+  a32=(a32*a34);
+  a35=(a35+a32);
+  a32=2.0000000000000001e-01;
+  a17=(a32*a26);
+  a13=(a17*a00);
+  a35=(a35+a13);
+  a13=(a17*a24);
+  a35=(a35+a13);
+  a13=(a32*a34);
+  a14=(a13*a20);
+  a35=(a35+a14);
+  a14=(a13*a28);
+  a35=(a35+a14);
+  a31=(a13*a31);
+  a35=(a35+a31);
+  a23=(a23*a26);
+  a35=(a35-a23);
+  a23=(a33*a34);
+  a35=(a35-a23);
+  a23=(a09*a34);
+  a35=(a35-a23);
+  a23=arg[2]? arg[2][3] : 0;
+  a25=(a25+a23);
+  a31=(a26*a06);
+  a31=(a17+a31);
+  a14=(a19*a34);
+  a31=(a31-a14);
+  a14=(a25*a31);
+  a14=(a35+a14);
+  a19=(a19*a26);
+  a19=(a13+a19);
+  a06=(a34*a06);
+  a19=(a19+a06);
+  a06=arg[1]? arg[1][3] : 0;
+  a36=casadi_sq(a06);
+  a29=(a29+a36);
+  a30=(a30*a06);
+  a29=(a29+a30);
+  a30=(2.*a27);
+  a30=(a30*a06);
+  a29=(a29+a30);
+  a30=(a19*a29);
+  a14=(a14-a30);
+  if (res[0]!=0) res[0][60]=a14;
+  a14=(a25*a17);
+  a14=(a35+a14);
+  a30=(a13*a29);
+  a14=(a14-a30);
+  if (res[0]!=0) res[0][61]=a14;
+  if (res[0]!=0) res[0][62]=a01;
+  if (res[0]!=0) res[0][63]=a35;
+  a07=(a07*a34);
+  a12=(a12*a34);
+  a07=(a07+a12);
+  a15=(a15*a34);
+  a07=(a07+a15);
+  a18=(a18*a34);
+  a07=(a07+a18);
+  a21=(a21*a34);
+  a07=(a07+a21);
+  a33=(a33*a26);
+  a07=(a07+a33);
+  a09=(a09*a26);
+  a07=(a07+a09);
+  a00=(a13*a00);
+  a07=(a07+a00);
+  a24=(a13*a24);
+  a07=(a07+a24);
+  a24=(a26*a20);
+  a24=(a32*a24);
+  a07=(a07-a24);
+  a28=(a26*a28);
+  a32=(a32*a28);
+  a07=(a07-a32);
+  a03=(a03*a08);
+  a03=(a03*a26);
+  a03=(a03*a16);
+  a07=(a07-a03);
+  a10=(a10*a26);
+  a10=(a10*a16);
+  a07=(a07-a10);
+  a10=(a22*a26);
+  a10=(a10*a11);
+  a07=(a07-a10);
+  a22=(a22*a34);
+  a22=(a22*a16);
+  a07=(a07-a22);
+  a05=(a05*a26);
+  a05=(a05*a20);
+  a04=(a04*a05);
+  a07=(a07-a04);
+  a04=4.0000000000000002e-01;
+  a04=(a04*a26);
+  a04=(a04*a02);
+  a04=(a04*a27);
+  a07=(a07-a04);
+  a19=(a25*a19);
+  a19=(a07+a19);
+  a31=(a31*a29);
+  a19=(a19+a31);
+  a19=(-a19);
+  if (res[0]!=0) res[0][64]=a19;
+  a13=(a25*a13);
+  a13=(a07+a13);
+  a17=(a17*a29);
+  a13=(a13+a17);
+  a13=(-a13);
+  if (res[0]!=0) res[0][65]=a13;
+  if (res[0]!=0) res[0][66]=a01;
+  a07=(-a07);
+  if (res[0]!=0) res[0][67]=a07;
+  if (res[0]!=0) res[0][68]=a25;
+  if (res[0]!=0) res[0][69]=a25;
+  if (res[0]!=0) res[0][70]=a01;
+  if (res[0]!=0) res[0][71]=a25;
+  if (res[0]!=0) res[0][72]=a01;
+  if (res[0]!=0) res[0][73]=a01;
+  if (res[0]!=0) res[0][74]=a01;
+  if (res[0]!=0) res[0][75]=a23;
+  if (res[0]!=0) res[0][76]=a01;
+  if (res[0]!=0) res[0][77]=a01;
+  if (res[0]!=0) res[0][78]=a01;
+  if (res[0]!=0) res[0][79]=a06;
+  if (res[0]!=0) res[0][80]=a01;
+  if (res[0]!=0) res[0][81]=a01;
+  if (res[0]!=0) res[0][82]=a01;
+  a23=(a01<a06);
+  a06=(a06<a01);
+  a25=(a23-a06);
+  if (res[0]!=0) res[0][83]=a25;
+  if (res[0]!=0) res[0][84]=a01;
+  if (res[0]!=0) res[0][85]=a01;
+  if (res[0]!=0) res[0][86]=a01;
+  a06=(a06+a23);
+  if (res[0]!=0) res[0][87]=a06;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f26(arg, res, iw, w, mem);
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_p_checkout(void) {
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_p_release(int mem) {
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_p_incref(void) {
+}
+
+CASADI_SYMBOL_EXPORT void base_regressor_p_decref(void) {
+}
+
+CASADI_SYMBOL_EXPORT casadi_int base_regressor_p_n_in(void) { return 4;}
+
+CASADI_SYMBOL_EXPORT casadi_int base_regressor_p_n_out(void) { return 1;}
+
+CASADI_SYMBOL_EXPORT casadi_real base_regressor_p_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* base_regressor_p_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    case 3: return "p";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const char* base_regressor_p_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Yb";
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* base_regressor_p_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    case 3: return casadi_s7;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT const casadi_int* base_regressor_p_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    default: return 0;
+  }
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_p_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+CASADI_SYMBOL_EXPORT int base_regressor_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 4*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
 /* ik_p:(pose[4],p[63])->(q[4x2],c,r) */
-static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+static int casadi_f27(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=arg[0]? arg[0][1] : 0;
   a1=arg[0]? arg[0][0] : 0;
@@ -4556,7 +6253,7 @@ static int casadi_f23(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 CASADI_SYMBOL_EXPORT int ik_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f23(arg, res, iw, w, mem);
+  return casadi_f27(arg, res, iw, w, mem);
 }
 
 CASADI_SYMBOL_EXPORT int ik_p_checkout(void) {
@@ -4602,14 +6299,14 @@ CASADI_SYMBOL_EXPORT const char* ik_p_name_out(casadi_int i) {
 CASADI_SYMBOL_EXPORT const casadi_int* ik_p_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
-    case 1: return casadi_s5;
+    case 1: return casadi_s7;
     default: return 0;
   }
 }
 
 CASADI_SYMBOL_EXPORT const casadi_int* ik_p_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return casadi_s4;
+    case 0: return casadi_s6;
     case 1: return casadi_s3;
     case 2: return casadi_s3;
     default: return 0;

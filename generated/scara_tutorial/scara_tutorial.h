@@ -217,6 +217,42 @@ int potential_energy_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_i
 #define potential_energy_SZ_RES 1
 #define potential_energy_SZ_IW 0
 #define potential_energy_SZ_W 0
+int regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int regressor_checkout(void);
+void regressor_release(int mem);
+void regressor_incref(void);
+void regressor_decref(void);
+casadi_int regressor_n_in(void);
+casadi_int regressor_n_out(void);
+casadi_real regressor_default_in(casadi_int i);
+const char* regressor_name_in(casadi_int i);
+const char* regressor_name_out(casadi_int i);
+const casadi_int* regressor_sparsity_in(casadi_int i);
+const casadi_int* regressor_sparsity_out(casadi_int i);
+int regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define regressor_SZ_ARG 3
+#define regressor_SZ_RES 1
+#define regressor_SZ_IW 0
+#define regressor_SZ_W 0
+int base_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int base_regressor_checkout(void);
+void base_regressor_release(int mem);
+void base_regressor_incref(void);
+void base_regressor_decref(void);
+casadi_int base_regressor_n_in(void);
+casadi_int base_regressor_n_out(void);
+casadi_real base_regressor_default_in(casadi_int i);
+const char* base_regressor_name_in(casadi_int i);
+const char* base_regressor_name_out(casadi_int i);
+const casadi_int* base_regressor_sparsity_in(casadi_int i);
+const casadi_int* base_regressor_sparsity_out(casadi_int i);
+int base_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int base_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define base_regressor_SZ_ARG 3
+#define base_regressor_SZ_RES 1
+#define base_regressor_SZ_IW 0
+#define base_regressor_SZ_W 0
 int ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int ik_checkout(void);
 void ik_release(int mem);
@@ -433,6 +469,42 @@ int potential_energy_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi
 #define potential_energy_p_SZ_RES 1
 #define potential_energy_p_SZ_IW 0
 #define potential_energy_p_SZ_W 0
+int regressor_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int regressor_p_checkout(void);
+void regressor_p_release(int mem);
+void regressor_p_incref(void);
+void regressor_p_decref(void);
+casadi_int regressor_p_n_in(void);
+casadi_int regressor_p_n_out(void);
+casadi_real regressor_p_default_in(casadi_int i);
+const char* regressor_p_name_in(casadi_int i);
+const char* regressor_p_name_out(casadi_int i);
+const casadi_int* regressor_p_sparsity_in(casadi_int i);
+const casadi_int* regressor_p_sparsity_out(casadi_int i);
+int regressor_p_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int regressor_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define regressor_p_SZ_ARG 4
+#define regressor_p_SZ_RES 1
+#define regressor_p_SZ_IW 0
+#define regressor_p_SZ_W 0
+int base_regressor_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int base_regressor_p_checkout(void);
+void base_regressor_p_release(int mem);
+void base_regressor_p_incref(void);
+void base_regressor_p_decref(void);
+casadi_int base_regressor_p_n_in(void);
+casadi_int base_regressor_p_n_out(void);
+casadi_real base_regressor_p_default_in(casadi_int i);
+const char* base_regressor_p_name_in(casadi_int i);
+const char* base_regressor_p_name_out(casadi_int i);
+const casadi_int* base_regressor_p_sparsity_in(casadi_int i);
+const casadi_int* base_regressor_p_sparsity_out(casadi_int i);
+int base_regressor_p_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int base_regressor_p_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+#define base_regressor_p_SZ_ARG 4
+#define base_regressor_p_SZ_RES 1
+#define base_regressor_p_SZ_IW 0
+#define base_regressor_p_SZ_W 0
 int ik_p(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int ik_p_checkout(void);
 void ik_p_release(int mem);

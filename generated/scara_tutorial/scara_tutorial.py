@@ -225,6 +225,91 @@ IK_GEOMETRY = {
 }
 
 
+#: the base parameters (derive/base_parameters.py): pi_b = matrix @ pi, tau = Y pi = Yb pi_b with
+#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity; valid for gravity whose zero
+#: components are those of gravity_pattern False; exact: regrouping found in exact arithmetic
+BASE_PARAMETERS = {
+    'names': ('Izz1R', 'Fv1', 'Fc1', 'Fo1', 'mx2R', 'my2R', 'Izz2R', 'Ia2', 'Fv2', 'Fc2', 'Fo2', 'Ia3R', 'Fv3', 'Fc3', 'Fo3R', 'mx4', 'my4', 'Izz4', 'Ia4', 'Fv4', 'Fc4', 'Fo4'),
+    'expressions': (
+        'Ia1 + Izz1 + a1**2*m2 + a1**2*m3 + a1**2*m4',
+        'Fv1',
+        'Fc1',
+        'Fo1',
+        'a2*m3 + a2*m4 + mx2 + mx3',
+        'my2 + my3',
+        'Izz2 + Izz3 + a2**2*m3 + a2**2*m4 + 2*a2*mx3',
+        'Ia2',
+        'Fv2',
+        'Fc2',
+        'Fo2',
+        'Ia3 + m3 + m4',
+        'Fv3',
+        'Fc3',
+        'Fo3 - gz*m3 - gz*m4',
+        'mx4',
+        'my4',
+        'Izz4',
+        'Ia4',
+        'Fv4',
+        'Fc4',
+        'Fo4',
+    ),
+    'latex': (
+        'I_{a1} + I_{zz1} + a_{1}^{2} m_{2} + a_{1}^{2} m_{3} + a_{1}^{2} m_{4}',
+        'F_{v1}',
+        'F_{c1}',
+        'F_{o1}',
+        'a_{2} m_{3} + a_{2} m_{4} + m_{x2} + m_{x3}',
+        'm_{y2} + m_{y3}',
+        'I_{zz2} + I_{zz3} + a_{2}^{2} m_{3} + a_{2}^{2} m_{4} + 2 a_{2} m_{x3}',
+        'I_{a2}',
+        'F_{v2}',
+        'F_{c2}',
+        'F_{o2}',
+        'I_{a3} + m_{3} + m_{4}',
+        'F_{v3}',
+        'F_{c3}',
+        'F_{o3} - g_{z} m_{3} - g_{z} m_{4}',
+        'm_{x4}',
+        'm_{y4}',
+        'I_{zz4}',
+        'I_{a4}',
+        'F_{v4}',
+        'F_{c4}',
+        'F_{o4}',
+    ),
+    'kept': (9, 11, 12, 13, 15, 16, 23, 24, 25, 26, 27, 38, 39, 40, 41, 43, 44, 51, 52, 53, 54, 55),
+    'matrix': (  # per base parameter: {column of pi: coefficient}, the other entries zero
+        {9: 1.0, 10: 1.0, 14: 0.0625, 28: 0.0625, 42: 0.0625},
+        {11: 1.0},
+        {12: 1.0},
+        {13: 1.0},
+        {15: 1.0, 28: 0.2, 29: 1.0, 42: 0.2},
+        {16: 1.0, 30: 1.0},
+        {23: 1.0, 28: 0.04000000000000001, 29: 0.4, 37: 1.0, 42: 0.04000000000000001},
+        {24: 1.0},
+        {25: 1.0},
+        {26: 1.0},
+        {27: 1.0},
+        {28: 1.0, 38: 1.0, 42: 1.0},
+        {39: 1.0},
+        {40: 1.0},
+        {28: 9.81, 41: 1.0, 42: 9.81},
+        {43: 1.0},
+        {44: 1.0},
+        {51: 1.0},
+        {52: 1.0},
+        {53: 1.0},
+        {54: 1.0},
+        {55: 1.0},
+    ),
+    'exact': True,
+    'gravity_pattern': (False, False, True),
+    'gravity_dependent': True,
+    'geometry': (('a1', 0.25), ('a2', 0.2), ('d1', 0.3), ('d4', 0.1)),
+}
+
+
 def _fk(q, p, k):
     """Tool pose in the world frame: T(q) = base T_01 ... T_{n-1,n} tool"""
     q1 = q[0]
@@ -583,6 +668,158 @@ def _potential_energy(q, p, k):
     ]
 
 
+def _regressor(q, qd, qdd, p, k):
+    """Joint torques as a linear function of the 14 standard parameters of each joint
+    (scara_sym.parameters: m, m c, inertia about the link frame's origin, G^2 Jm, G^2 B, Fc, Fo):
+    tau = Y(q, qd, qdd) pi"""
+    q1 = q[0]
+    q2 = q[1]
+    q4 = q[3]
+    qd1 = qd[0]
+    qd2 = qd[1]
+    qd3 = qd[2]
+    qd4 = qd[3]
+    qdd1 = qdd[0]
+    qdd2 = qdd[1]
+    qdd3 = qdd[2]
+    qdd4 = qdd[3]
+    gx = p[60]
+    gy = p[61]
+    gz = p[62]
+    x0 = ca.sin(q1)
+    x1 = x0*gx
+    x2 = ca.cos(q1)
+    x3 = x2*gy
+    x4 = x2*gx
+    x5 = x0*gy
+    x6 = _lt0(qd1)
+    x7 = _gt0(qd1)
+    x8 = ca.cos(q2)
+    x9 = x8*a1
+    x10 = x9*qdd1
+    x11 = x1*x8
+    x12 = ca.sin(q2)
+    x13 = x12*x4
+    x14 = x12*x5
+    x15 = qd1**2
+    x16 = x12*a1
+    x17 = x15*x16
+    x18 = x3*x8
+    x19 = x10 + x11 + x13 + x14 + x17 - x18
+    x20 = x16*qdd1
+    x21 = x4*x8
+    x22 = x5*x8
+    x23 = x12*x3
+    x24 = x15*x9
+    x25 = x1*x12
+    x26 = x21 + x22 + x23 + x24 - x20 - x25
+    x27 = qdd1 + qdd2
+    x28 = qd2**2
+    x29 = 2*qd1
+    x30 = x29*qd2
+    x31 = x15 + x28 + x30
+    x32 = x19 - x16*x31
+    x33 = x26 - x16*x27
+    x34 = x9 + a2
+    x35 = a2*qdd1
+    x36 = a2*qdd2
+    x37 = x35 + x36
+    x38 = x19 + x37
+    x39 = x15*a2
+    x40 = x28*a2
+    x41 = x39 + x40 + x30*a2
+    x42 = x26 + x41
+    x43 = ca.cos(q4)
+    x44 = x43*a2
+    x45 = ca.sin(q4)
+    x46 = x44 + x43*x9 - x16*x45
+    x47 = x45*a2
+    x48 = x10*x43 + x11*x43 + x13*x43 + x14*x43 + x17*x43 + x21*x45 + x22*x45 + x23*x45 + x24*x45 + x30*x47 + x35*x43 + x36*x43 + x39*x45 + x40*x45 - x18*x43 - x20*x45 - x25*x45
+    x49 = x47 + x16*x43 + x45*x9
+    x50 = x10*x45 + x11*x45 + x13*x45 + x14*x45 + x17*x45 + x20*x43 + x25*x43 + x35*x45 + x36*x45 - x18*x45 - x21*x43 - x22*x43 - x23*x43 - x24*x43 - x30*x44 - x39*x43 - x40*x43
+    x51 = x27 + qdd4
+    x52 = x31 + qd4**2 + x29*qd4 + 2*qd2*qd4
+    x53 = _lt0(qd2)
+    x54 = _gt0(qd2)
+    x55 = qdd3 - gz
+    x56 = qd1 + qd2
+    x57 = _lt0(qd3)
+    x58 = _gt0(qd3)
+    x59 = _lt0(qd4)
+    x60 = _gt0(qd4)
+    return [
+        _matrix([[0, x1 - x3, x4 + x5, 0, 0, 0, 0, 0, 0, qdd1, qdd1, qd1, x7 - x6, x6 + x7, x19*x9 - x16*x26, x32 + x27*x9, x33 - x31*x9, 0, 0, 0, 0, 0, 0, x27, 0, 0, 0, 0, x34*x38 - x16*x42, x32 + x37 + x27*x34, x33 + x41 - x31*x34, 0, 0, 0, 0, 0, 0, x27, 0, 0, 0, 0, x46*x48 + x49*x50, x48 + x46*x51 - x49*x52, -x50 - x46*x52 - x49*x51, 0, 0, 0, 0, 0, 0, x51, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x19, x26, 0, 0, 0, 0, 0, 0, x27, qdd2, qd2, x54 - x53, x53 + x54, x38*a2, x38 + x27*a2, x42 - x31*a2, 0, 0, 0, 0, 0, 0, x27, 0, 0, 0, 0, x44*x48 + x47*x50, x48 + x44*x51 - x47*x52, -x50 - x44*x52 - x47*x51, 0, 0, 0, 0, 0, 0, x51, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x55, 0, 0, x56**2 - x31, 0, 0, 0, 0, 0, 0, qdd3, qd3, x58 - x57, x57 + x58, x55, 0, 0, (x56 + qd4)**2 - x52, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x48, -x50, 0, 0, 0, 0, 0, 0, x51, qdd4, qd4, x60 - x59, x59 + x60]]),  # Y
+    ]
+
+
+def _base_regressor(q, qd, qdd, p, k):
+    """The regressor's columns of the base parameters, the minimal combinations of the standard
+    parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi"""
+    q1 = q[0]
+    q2 = q[1]
+    q4 = q[3]
+    qd1 = qd[0]
+    qd2 = qd[1]
+    qd3 = qd[2]
+    qd4 = qd[3]
+    qdd1 = qdd[0]
+    qdd2 = qdd[1]
+    qdd3 = qdd[2]
+    qdd4 = qdd[3]
+    gx = p[60]
+    gy = p[61]
+    x0 = _lt0(qd1)
+    x1 = _gt0(qd1)
+    x2 = qdd1 + qdd2
+    x3 = ca.cos(q2)
+    x4 = x3*a1
+    x5 = qd1**2
+    x6 = qd2**2
+    x7 = 2*qd1
+    x8 = x7*qd2
+    x9 = x5 + x6 + x8
+    x10 = ca.sin(q2)
+    x11 = x10*a1
+    x12 = x4*qdd1
+    x13 = ca.sin(q1)
+    x14 = x13*x3
+    x15 = x14*gx
+    x16 = ca.cos(q1)
+    x17 = x16*gx
+    x18 = x10*x17
+    x19 = x10*gy
+    x20 = x13*x19
+    x21 = x11*x5
+    x22 = x16*x3*gy
+    x23 = x12 + x15 + x18 + x20 + x21 - x22
+    x24 = x11*qdd1
+    x25 = x17*x3
+    x26 = x14*gy
+    x27 = x16*x19
+    x28 = x4*x5
+    x29 = x10*x13*gx
+    x30 = x25 + x26 + x27 + x28 - x24 - x29
+    x31 = x2 + qdd4
+    x32 = ca.cos(q4)
+    x33 = x32*a2
+    x34 = ca.sin(q4)
+    x35 = x33 + x32*x4 - x11*x34
+    x36 = x34*a2
+    x37 = x36 + x11*x32 + x34*x4
+    x38 = x9 + qd4**2 + x7*qd4 + 2*qd2*qd4
+    x39 = x12*x32 + x15*x32 + x18*x32 + x20*x32 + x21*x32 + x25*x34 + x26*x34 + x27*x34 + x28*x34 + x33*qdd1 + x33*qdd2 + x36*x5 + x36*x6 + x36*x8 - x22*x32 - x24*x34 - x29*x34
+    x40 = x12*x34 + x15*x34 + x18*x34 + x20*x34 + x21*x34 + x24*x32 + x29*x32 + x36*qdd1 + x36*qdd2 - x32*x5*a2 - x32*x6*a2 - x10*x16*x32*gy - x13*x3*x32*gy - x16*x3*x32*gx - x16*x3*x34*gy - x3*x32*x5*a1 - 2*x32*a2*qd1*qd2
+    x41 = _lt0(qd2)
+    x42 = _gt0(qd2)
+    x43 = _lt0(qd3)
+    x44 = _gt0(qd3)
+    x45 = _lt0(qd4)
+    x46 = _gt0(qd4)
+    return [
+        _matrix([[qdd1, qd1, x1 - x0, x0 + x1, x23 + x2*x4 - x11*x9, x30 - x11*x2 - x4*x9, x2, 0, 0, 0, 0, 0, 0, 0, 0, x39 + x31*x35 - x37*x38, -x40 - x31*x37 - x35*x38, x31, 0, 0, 0, 0], [0, 0, 0, 0, x23, x30, x2, qdd2, qd2, x42 - x41, x41 + x42, 0, 0, 0, 0, x39 + x31*x33 - x36*x38, -x40 - x31*x36 - x33*x38, x31, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd3, qd3, x44 - x43, x43 + x44, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x39, -x40, x31, qdd4, qd4, x46 - x45, x45 + x46]]),  # Yb
+    ]
+
+
 def _ik(pose, p, k):
     """Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - l1^2 -
     l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)"""
@@ -675,6 +912,14 @@ SIGNATURES = {
     "potential_energy": (["q"], ["PE"], "potential_energy",
                          "Potential energy of gravity, zero at the world origin: PE = -sum_i m_i g . "
                          "p_ci"),
+    "regressor": (["q", "qd", "qdd"], ["Y"], "regressor",
+                  "Joint torques as a linear function of the 14 standard parameters of each joint "
+                  "(scara_sym.parameters: m, m c, inertia about the link frame's origin, G^2 Jm, G^2 "
+                  "B, Fc, Fo): tau = Y(q, qd, qdd) pi"),
+    "base_regressor": (["q", "qd", "qdd"], ["Yb"], "base_regressor",
+                       "The regressor's columns of the base parameters, the minimal combinations of "
+                       "the standard parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, "
+                       "pi_b = matrix pi"),
     "ik": (["pose"], ["q", "c", "r"], "ik",
            "Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - "
            "l1^2 - l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)"),

@@ -172,6 +172,34 @@ const casadi_int* scara_tutorial_potential_energy_sparsity_in(casadi_int i);
 const casadi_int* scara_tutorial_potential_energy_sparsity_out(casadi_int i);
 int scara_tutorial_potential_energy_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int scara_tutorial_potential_energy_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int scara_tutorial_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int scara_tutorial_regressor_checkout(void);
+void scara_tutorial_regressor_release(int mem);
+void scara_tutorial_regressor_incref(void);
+void scara_tutorial_regressor_decref(void);
+casadi_int scara_tutorial_regressor_n_in(void);
+casadi_int scara_tutorial_regressor_n_out(void);
+casadi_real scara_tutorial_regressor_default_in(casadi_int i);
+const char* scara_tutorial_regressor_name_in(casadi_int i);
+const char* scara_tutorial_regressor_name_out(casadi_int i);
+const casadi_int* scara_tutorial_regressor_sparsity_in(casadi_int i);
+const casadi_int* scara_tutorial_regressor_sparsity_out(casadi_int i);
+int scara_tutorial_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int scara_tutorial_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int scara_tutorial_base_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
+int scara_tutorial_base_regressor_checkout(void);
+void scara_tutorial_base_regressor_release(int mem);
+void scara_tutorial_base_regressor_incref(void);
+void scara_tutorial_base_regressor_decref(void);
+casadi_int scara_tutorial_base_regressor_n_in(void);
+casadi_int scara_tutorial_base_regressor_n_out(void);
+casadi_real scara_tutorial_base_regressor_default_in(casadi_int i);
+const char* scara_tutorial_base_regressor_name_in(casadi_int i);
+const char* scara_tutorial_base_regressor_name_out(casadi_int i);
+const casadi_int* scara_tutorial_base_regressor_sparsity_in(casadi_int i);
+const casadi_int* scara_tutorial_base_regressor_sparsity_out(casadi_int i);
+int scara_tutorial_base_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
+int scara_tutorial_base_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int scara_tutorial_ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem);
 int scara_tutorial_ik_checkout(void);
 void scara_tutorial_ik_release(int mem);
@@ -212,6 +240,8 @@ int scara_tutorial_ik_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define casadi_f1 CASADI_PREFIX(f1)
 #define casadi_f10 CASADI_PREFIX(f10)
 #define casadi_f11 CASADI_PREFIX(f11)
+#define casadi_f12 CASADI_PREFIX(f12)
+#define casadi_f13 CASADI_PREFIX(f13)
 #define casadi_f2 CASADI_PREFIX(f2)
 #define casadi_f3 CASADI_PREFIX(f3)
 #define casadi_f4 CASADI_PREFIX(f4)
@@ -227,6 +257,8 @@ int scara_tutorial_ik_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
+#define casadi_s5 CASADI_PREFIX(s5)
+#define casadi_s6 CASADI_PREFIX(s6)
 #define casadi_sq CASADI_PREFIX(sq)
 
 static casadi_real casadi_sq(casadi_real x) { return x*x;}
@@ -262,7 +294,9 @@ static const casadi_int casadi_s0[3] = {4, 1, 1};
 static const casadi_int casadi_s1[3] = {4, 4, 1};
 static const casadi_int casadi_s2[3] = {6, 4, 1};
 static const casadi_int casadi_s3[3] = {1, 1, 1};
-static const casadi_int casadi_s4[3] = {4, 2, 1};
+static const casadi_int casadi_s4[3] = {4, 56, 1};
+static const casadi_int casadi_s5[3] = {4, 22, 1};
+static const casadi_int casadi_s6[3] = {4, 2, 1};
 
 /* scara_tutorial_fk:(q[4])->(T[4x4]) */
 static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
@@ -1632,8 +1666,793 @@ int scara_tutorial_potential_energy_work_bytes(casadi_int *sz_arg, casadi_int* s
   return 0;
 }
 
-/* scara_tutorial_ik:(pose[4])->(q[4x2],c,r) */
+/* scara_tutorial_regressor:(q[4],qd[4],qdd[4])->(Y[4x56]) */
 static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26;
+  a00=0.;
+  if (res[0]!=0) res[0][0]=a00;
+  if (res[0]!=0) res[0][1]=a00;
+  if (res[0]!=0) res[0][2]=a00;
+  if (res[0]!=0) res[0][3]=a00;
+  if (res[0]!=0) res[0][4]=a00;
+  if (res[0]!=0) res[0][5]=a00;
+  if (res[0]!=0) res[0][6]=a00;
+  if (res[0]!=0) res[0][7]=a00;
+  if (res[0]!=0) res[0][8]=a00;
+  if (res[0]!=0) res[0][9]=a00;
+  if (res[0]!=0) res[0][10]=a00;
+  if (res[0]!=0) res[0][11]=a00;
+  if (res[0]!=0) res[0][12]=a00;
+  if (res[0]!=0) res[0][13]=a00;
+  if (res[0]!=0) res[0][14]=a00;
+  if (res[0]!=0) res[0][15]=a00;
+  if (res[0]!=0) res[0][16]=a00;
+  if (res[0]!=0) res[0][17]=a00;
+  if (res[0]!=0) res[0][18]=a00;
+  if (res[0]!=0) res[0][19]=a00;
+  if (res[0]!=0) res[0][20]=a00;
+  if (res[0]!=0) res[0][21]=a00;
+  if (res[0]!=0) res[0][22]=a00;
+  if (res[0]!=0) res[0][23]=a00;
+  if (res[0]!=0) res[0][24]=a00;
+  if (res[0]!=0) res[0][25]=a00;
+  if (res[0]!=0) res[0][26]=a00;
+  if (res[0]!=0) res[0][27]=a00;
+  if (res[0]!=0) res[0][28]=a00;
+  if (res[0]!=0) res[0][29]=a00;
+  if (res[0]!=0) res[0][30]=a00;
+  if (res[0]!=0) res[0][31]=a00;
+  if (res[0]!=0) res[0][32]=a00;
+  if (res[0]!=0) res[0][33]=a00;
+  if (res[0]!=0) res[0][34]=a00;
+  if (res[0]!=0) res[0][35]=a00;
+  a01=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][36]=a01;
+  if (res[0]!=0) res[0][37]=a00;
+  if (res[0]!=0) res[0][38]=a00;
+  if (res[0]!=0) res[0][39]=a00;
+  if (res[0]!=0) res[0][40]=a01;
+  if (res[0]!=0) res[0][41]=a00;
+  if (res[0]!=0) res[0][42]=a00;
+  if (res[0]!=0) res[0][43]=a00;
+  a02=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][44]=a02;
+  if (res[0]!=0) res[0][45]=a00;
+  if (res[0]!=0) res[0][46]=a00;
+  if (res[0]!=0) res[0][47]=a00;
+  a03=(a00<a02);
+  a04=(a02<a00);
+  a05=(a03-a04);
+  if (res[0]!=0) res[0][48]=a05;
+  if (res[0]!=0) res[0][49]=a00;
+  if (res[0]!=0) res[0][50]=a00;
+  if (res[0]!=0) res[0][51]=a00;
+  a04=(a04+a03);
+  if (res[0]!=0) res[0][52]=a04;
+  if (res[0]!=0) res[0][53]=a00;
+  if (res[0]!=0) res[0][54]=a00;
+  if (res[0]!=0) res[0][55]=a00;
+  a04=2.5000000000000000e-01;
+  a03=arg[0]? arg[0][1] : 0;
+  a05=cos(a03);
+  a05=(a04*a05);
+  a06=(a05*a01);
+  a07=casadi_sq(a02);
+  a03=sin(a03);
+  a04=(a04*a03);
+  a03=(a07*a04);
+  a08=(a06+a03);
+  a09=(a08*a05);
+  a10=(a07*a05);
+  a11=(a04*a01);
+  a12=(a10-a11);
+  a13=(a04*a12);
+  a09=(a09-a13);
+  if (res[0]!=0) res[0][56]=a09;
+  if (res[0]!=0) res[0][57]=a00;
+  if (res[0]!=0) res[0][58]=a00;
+  if (res[0]!=0) res[0][59]=a00;
+  a09=arg[1]? arg[1][1] : 0;
+  a13=casadi_sq(a09);
+  a14=(a07+a13);
+  a15=(2.*a02);
+  a16=(a15*a09);
+  a14=(a14+a16);
+  a17=(a04*a14);
+  a17=(a08-a17);
+  a18=arg[2]? arg[2][1] : 0;
+  a19=(a01+a18);
+  a20=(a19*a05);
+  a20=(a17+a20);
+  if (res[0]!=0) res[0][60]=a20;
+  if (res[0]!=0) res[0][61]=a08;
+  if (res[0]!=0) res[0][62]=a00;
+  if (res[0]!=0) res[0][63]=a00;
+  a20=(a04*a19);
+  a20=(a12-a20);
+  a21=(a14*a05);
+  a21=(a20-a21);
+  if (res[0]!=0) res[0][64]=a21;
+  if (res[0]!=0) res[0][65]=a12;
+  if (res[0]!=0) res[0][66]=a00;
+  if (res[0]!=0) res[0][67]=a00;
+  if (res[0]!=0) res[0][68]=a00;
+  if (res[0]!=0) res[0][69]=a00;
+  if (res[0]!=0) res[0][70]=a00;
+  if (res[0]!=0) res[0][71]=a00;
+  if (res[0]!=0) res[0][72]=a00;
+  if (res[0]!=0) res[0][73]=a00;
+  if (res[0]!=0) res[0][74]=a00;
+  if (res[0]!=0) res[0][75]=a00;
+  if (res[0]!=0) res[0][76]=a00;
+  if (res[0]!=0) res[0][77]=a00;
+  if (res[0]!=0) res[0][78]=a00;
+  if (res[0]!=0) res[0][79]=a00;
+  if (res[0]!=0) res[0][80]=a00;
+  if (res[0]!=0) res[0][81]=a00;
+  if (res[0]!=0) res[0][82]=a00;
+  if (res[0]!=0) res[0][83]=a00;
+  if (res[0]!=0) res[0][84]=a00;
+  if (res[0]!=0) res[0][85]=a00;
+  if (res[0]!=0) res[0][86]=a00;
+  if (res[0]!=0) res[0][87]=a00;
+  if (res[0]!=0) res[0][88]=a00;
+  if (res[0]!=0) res[0][89]=a00;
+  if (res[0]!=0) res[0][90]=a00;
+  if (res[0]!=0) res[0][91]=a00;
+  if (res[0]!=0) res[0][92]=a19;
+  if (res[0]!=0) res[0][93]=a19;
+  if (res[0]!=0) res[0][94]=a00;
+  if (res[0]!=0) res[0][95]=a00;
+  if (res[0]!=0) res[0][96]=a00;
+  if (res[0]!=0) res[0][97]=a18;
+  if (res[0]!=0) res[0][98]=a00;
+  if (res[0]!=0) res[0][99]=a00;
+  if (res[0]!=0) res[0][100]=a00;
+  if (res[0]!=0) res[0][101]=a09;
+  if (res[0]!=0) res[0][102]=a00;
+  if (res[0]!=0) res[0][103]=a00;
+  if (res[0]!=0) res[0][104]=a00;
+  a21=(a00<a09);
+  a22=(a09<a00);
+  a23=(a21-a22);
+  if (res[0]!=0) res[0][105]=a23;
+  if (res[0]!=0) res[0][106]=a00;
+  if (res[0]!=0) res[0][107]=a00;
+  if (res[0]!=0) res[0][108]=a00;
+  a22=(a22+a21);
+  if (res[0]!=0) res[0][109]=a22;
+  if (res[0]!=0) res[0][110]=a00;
+  if (res[0]!=0) res[0][111]=a00;
+  a22=2.0000000000000001e-01;
+  a21=(a05+a22);
+  a01=(a22*a01);
+  a18=(a22*a18);
+  a23=(a01+a18);
+  a08=(a08+a23);
+  a24=(a21*a08);
+  a07=(a22*a07);
+  a13=(a22*a13);
+  a25=(a07+a13);
+  a26=(a22*a16);
+  a25=(a25+a26);
+  a12=(a12+a25);
+  a26=(a04*a12);
+  a24=(a24-a26);
+  if (res[0]!=0) res[0][112]=a24;
+  a24=(a22*a08);
+  if (res[0]!=0) res[0][113]=a24;
+  a24=arg[2]? arg[2][2] : 0;
+  a26=-9.8100000000000005e+00;
+  a26=(a24-a26);
+  if (res[0]!=0) res[0][114]=a26;
+  if (res[0]!=0) res[0][115]=a00;
+  a17=(a17+a23);
+  a23=(a19*a21);
+  a17=(a17+a23);
+  if (res[0]!=0) res[0][116]=a17;
+  a17=(a22*a19);
+  a08=(a08+a17);
+  if (res[0]!=0) res[0][117]=a08;
+  if (res[0]!=0) res[0][118]=a00;
+  if (res[0]!=0) res[0][119]=a00;
+  a20=(a20+a25);
+  a21=(a14*a21);
+  a20=(a20-a21);
+  if (res[0]!=0) res[0][120]=a20;
+  a20=(a22*a14);
+  a12=(a12-a20);
+  if (res[0]!=0) res[0][121]=a12;
+  if (res[0]!=0) res[0][122]=a00;
+  if (res[0]!=0) res[0][123]=a00;
+  if (res[0]!=0) res[0][124]=a00;
+  if (res[0]!=0) res[0][125]=a00;
+  a02=(a02+a09);
+  a12=casadi_sq(a02);
+  a12=(a12-a14);
+  if (res[0]!=0) res[0][126]=a12;
+  if (res[0]!=0) res[0][127]=a00;
+  if (res[0]!=0) res[0][128]=a00;
+  if (res[0]!=0) res[0][129]=a00;
+  if (res[0]!=0) res[0][130]=a00;
+  if (res[0]!=0) res[0][131]=a00;
+  if (res[0]!=0) res[0][132]=a00;
+  if (res[0]!=0) res[0][133]=a00;
+  if (res[0]!=0) res[0][134]=a00;
+  if (res[0]!=0) res[0][135]=a00;
+  if (res[0]!=0) res[0][136]=a00;
+  if (res[0]!=0) res[0][137]=a00;
+  if (res[0]!=0) res[0][138]=a00;
+  if (res[0]!=0) res[0][139]=a00;
+  if (res[0]!=0) res[0][140]=a00;
+  if (res[0]!=0) res[0][141]=a00;
+  if (res[0]!=0) res[0][142]=a00;
+  if (res[0]!=0) res[0][143]=a00;
+  if (res[0]!=0) res[0][144]=a00;
+  if (res[0]!=0) res[0][145]=a00;
+  if (res[0]!=0) res[0][146]=a00;
+  if (res[0]!=0) res[0][147]=a00;
+  if (res[0]!=0) res[0][148]=a19;
+  if (res[0]!=0) res[0][149]=a19;
+  if (res[0]!=0) res[0][150]=a00;
+  if (res[0]!=0) res[0][151]=a00;
+  if (res[0]!=0) res[0][152]=a00;
+  if (res[0]!=0) res[0][153]=a00;
+  if (res[0]!=0) res[0][154]=a24;
+  if (res[0]!=0) res[0][155]=a00;
+  if (res[0]!=0) res[0][156]=a00;
+  if (res[0]!=0) res[0][157]=a00;
+  a24=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][158]=a24;
+  if (res[0]!=0) res[0][159]=a00;
+  if (res[0]!=0) res[0][160]=a00;
+  if (res[0]!=0) res[0][161]=a00;
+  a12=(a00<a24);
+  a24=(a24<a00);
+  a20=(a12-a24);
+  if (res[0]!=0) res[0][162]=a20;
+  if (res[0]!=0) res[0][163]=a00;
+  if (res[0]!=0) res[0][164]=a00;
+  if (res[0]!=0) res[0][165]=a00;
+  a24=(a24+a12);
+  if (res[0]!=0) res[0][166]=a24;
+  if (res[0]!=0) res[0][167]=a00;
+  a24=arg[0]? arg[0][3] : 0;
+  a12=cos(a24);
+  a20=(a22*a12);
+  a21=(a12*a05);
+  a21=(a20+a21);
+  a24=sin(a24);
+  a25=(a04*a24);
+  a21=(a21-a25);
+  a25=(a06*a12);
+  a08=(a03*a12);
+  a25=(a25+a08);
+  a08=(a10*a24);
+  a25=(a25+a08);
+  a22=(a22*a24);
+  a08=(a16*a22);
+  a25=(a25+a08);
+  a08=(a01*a12);
+  a25=(a25+a08);
+  a08=(a18*a12);
+  a25=(a25+a08);
+  a08=(a07*a24);
+  a25=(a25+a08);
+  a08=(a13*a24);
+  a25=(a25+a08);
+  a08=(a11*a24);
+  a25=(a25-a08);
+  a08=(a21*a25);
+  a04=(a04*a12);
+  a04=(a22+a04);
+  a05=(a24*a05);
+  a04=(a04+a05);
+  a06=(a06*a24);
+  a03=(a03*a24);
+  a06=(a06+a03);
+  a11=(a11*a12);
+  a06=(a06+a11);
+  a01=(a01*a24);
+  a06=(a06+a01);
+  a18=(a18*a24);
+  a06=(a06+a18);
+  a10=(a10*a12);
+  a06=(a06-a10);
+  a16=(a16*a20);
+  a06=(a06-a16);
+  a07=(a07*a12);
+  a06=(a06-a07);
+  a13=(a13*a12);
+  a06=(a06-a13);
+  a13=(a04*a06);
+  a08=(a08+a13);
+  if (res[0]!=0) res[0][168]=a08;
+  a08=(a20*a25);
+  a13=(a22*a06);
+  a08=(a08+a13);
+  if (res[0]!=0) res[0][169]=a08;
+  if (res[0]!=0) res[0][170]=a26;
+  if (res[0]!=0) res[0][171]=a00;
+  a26=arg[2]? arg[2][3] : 0;
+  a19=(a19+a26);
+  a08=(a21*a19);
+  a08=(a25+a08);
+  a13=arg[1]? arg[1][3] : 0;
+  a12=casadi_sq(a13);
+  a14=(a14+a12);
+  a15=(a15*a13);
+  a14=(a14+a15);
+  a09=(2.*a09);
+  a09=(a09*a13);
+  a14=(a14+a09);
+  a09=(a04*a14);
+  a08=(a08-a09);
+  if (res[0]!=0) res[0][172]=a08;
+  a08=(a20*a19);
+  a08=(a25+a08);
+  a09=(a22*a14);
+  a08=(a08-a09);
+  if (res[0]!=0) res[0][173]=a08;
+  if (res[0]!=0) res[0][174]=a00;
+  if (res[0]!=0) res[0][175]=a25;
+  a21=(a21*a14);
+  a21=(a06+a21);
+  a04=(a04*a19);
+  a21=(a21+a04);
+  a21=(-a21);
+  if (res[0]!=0) res[0][176]=a21;
+  a20=(a20*a14);
+  a20=(a06+a20);
+  a22=(a22*a19);
+  a20=(a20+a22);
+  a20=(-a20);
+  if (res[0]!=0) res[0][177]=a20;
+  if (res[0]!=0) res[0][178]=a00;
+  a06=(-a06);
+  if (res[0]!=0) res[0][179]=a06;
+  if (res[0]!=0) res[0][180]=a00;
+  if (res[0]!=0) res[0][181]=a00;
+  a02=(a02+a13);
+  a02=casadi_sq(a02);
+  a02=(a02-a14);
+  if (res[0]!=0) res[0][182]=a02;
+  if (res[0]!=0) res[0][183]=a00;
+  if (res[0]!=0) res[0][184]=a00;
+  if (res[0]!=0) res[0][185]=a00;
+  if (res[0]!=0) res[0][186]=a00;
+  if (res[0]!=0) res[0][187]=a00;
+  if (res[0]!=0) res[0][188]=a00;
+  if (res[0]!=0) res[0][189]=a00;
+  if (res[0]!=0) res[0][190]=a00;
+  if (res[0]!=0) res[0][191]=a00;
+  if (res[0]!=0) res[0][192]=a00;
+  if (res[0]!=0) res[0][193]=a00;
+  if (res[0]!=0) res[0][194]=a00;
+  if (res[0]!=0) res[0][195]=a00;
+  if (res[0]!=0) res[0][196]=a00;
+  if (res[0]!=0) res[0][197]=a00;
+  if (res[0]!=0) res[0][198]=a00;
+  if (res[0]!=0) res[0][199]=a00;
+  if (res[0]!=0) res[0][200]=a00;
+  if (res[0]!=0) res[0][201]=a00;
+  if (res[0]!=0) res[0][202]=a00;
+  if (res[0]!=0) res[0][203]=a00;
+  if (res[0]!=0) res[0][204]=a19;
+  if (res[0]!=0) res[0][205]=a19;
+  if (res[0]!=0) res[0][206]=a00;
+  if (res[0]!=0) res[0][207]=a19;
+  if (res[0]!=0) res[0][208]=a00;
+  if (res[0]!=0) res[0][209]=a00;
+  if (res[0]!=0) res[0][210]=a00;
+  if (res[0]!=0) res[0][211]=a26;
+  if (res[0]!=0) res[0][212]=a00;
+  if (res[0]!=0) res[0][213]=a00;
+  if (res[0]!=0) res[0][214]=a00;
+  if (res[0]!=0) res[0][215]=a13;
+  if (res[0]!=0) res[0][216]=a00;
+  if (res[0]!=0) res[0][217]=a00;
+  if (res[0]!=0) res[0][218]=a00;
+  a26=(a00<a13);
+  a13=(a13<a00);
+  a19=(a26-a13);
+  if (res[0]!=0) res[0][219]=a19;
+  if (res[0]!=0) res[0][220]=a00;
+  if (res[0]!=0) res[0][221]=a00;
+  if (res[0]!=0) res[0][222]=a00;
+  a13=(a13+a26);
+  if (res[0]!=0) res[0][223]=a13;
+  return 0;
+}
+
+int scara_tutorial_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f11(arg, res, iw, w, mem);
+}
+
+int scara_tutorial_regressor_checkout(void) {
+  return 0;
+}
+
+void scara_tutorial_regressor_release(int mem) {
+  (void)mem;
+}
+
+void scara_tutorial_regressor_incref(void) {
+}
+
+void scara_tutorial_regressor_decref(void) {
+}
+
+casadi_int scara_tutorial_regressor_n_in(void) { return 3;}
+
+casadi_int scara_tutorial_regressor_n_out(void) { return 1;}
+
+casadi_real scara_tutorial_regressor_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+const char* scara_tutorial_regressor_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    default: return 0;
+  }
+}
+
+const char* scara_tutorial_regressor_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Y";
+    default: return 0;
+  }
+}
+
+const casadi_int* scara_tutorial_regressor_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+const casadi_int* scara_tutorial_regressor_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s4;
+    default: return 0;
+  }
+}
+
+int scara_tutorial_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+int scara_tutorial_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* scara_tutorial_base_regressor:(q[4],qd[4],qdd[4])->(Yb[4x22]) */
+static int casadi_f12(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
+  (void)arg; (void)res; (void)iw; (void)w; (void)mem;
+  casadi_real a00, a01, a02, a03, a04, a05, a06, a07, a08, a09, a10, a11;
+  casadi_real a12, a13, a14, a15, a16, a17, a18, a19, a20, a21, a22, a23;
+  casadi_real a24, a25, a26;
+  a00=arg[2]? arg[2][0] : 0;
+  if (res[0]!=0) res[0][0]=a00;
+  a01=0.;
+  if (res[0]!=0) res[0][1]=a01;
+  if (res[0]!=0) res[0][2]=a01;
+  if (res[0]!=0) res[0][3]=a01;
+  a02=arg[1]? arg[1][0] : 0;
+  if (res[0]!=0) res[0][4]=a02;
+  if (res[0]!=0) res[0][5]=a01;
+  if (res[0]!=0) res[0][6]=a01;
+  if (res[0]!=0) res[0][7]=a01;
+  a03=(a01<a02);
+  a04=(a02<a01);
+  a05=(a03-a04);
+  if (res[0]!=0) res[0][8]=a05;
+  if (res[0]!=0) res[0][9]=a01;
+  if (res[0]!=0) res[0][10]=a01;
+  if (res[0]!=0) res[0][11]=a01;
+  a04=(a04+a03);
+  if (res[0]!=0) res[0][12]=a04;
+  if (res[0]!=0) res[0][13]=a01;
+  if (res[0]!=0) res[0][14]=a01;
+  if (res[0]!=0) res[0][15]=a01;
+  a04=2.5000000000000000e-01;
+  a03=arg[0]? arg[0][1] : 0;
+  a05=cos(a03);
+  a06=(a04*a05);
+  a07=(a06*a00);
+  a03=sin(a03);
+  a03=(a04*a03);
+  a08=casadi_sq(a02);
+  a09=(a03*a08);
+  a10=(a07+a09);
+  a11=arg[2]? arg[2][1] : 0;
+  a12=(a00+a11);
+  a13=(a12*a06);
+  a13=(a10+a13);
+  a14=arg[1]? arg[1][1] : 0;
+  a15=casadi_sq(a14);
+  a16=(a08+a15);
+  a17=(2.*a02);
+  a18=(a17*a14);
+  a16=(a16+a18);
+  a19=(a03*a16);
+  a13=(a13-a19);
+  if (res[0]!=0) res[0][16]=a13;
+  if (res[0]!=0) res[0][17]=a10;
+  if (res[0]!=0) res[0][18]=a01;
+  if (res[0]!=0) res[0][19]=a01;
+  a10=(a06*a08);
+  a13=(a03*a00);
+  a19=(a10-a13);
+  a20=(a03*a12);
+  a20=(a19-a20);
+  a21=(a06*a16);
+  a20=(a20-a21);
+  if (res[0]!=0) res[0][20]=a20;
+  if (res[0]!=0) res[0][21]=a19;
+  if (res[0]!=0) res[0][22]=a01;
+  if (res[0]!=0) res[0][23]=a01;
+  if (res[0]!=0) res[0][24]=a12;
+  if (res[0]!=0) res[0][25]=a12;
+  if (res[0]!=0) res[0][26]=a01;
+  if (res[0]!=0) res[0][27]=a01;
+  if (res[0]!=0) res[0][28]=a01;
+  if (res[0]!=0) res[0][29]=a11;
+  if (res[0]!=0) res[0][30]=a01;
+  if (res[0]!=0) res[0][31]=a01;
+  if (res[0]!=0) res[0][32]=a01;
+  if (res[0]!=0) res[0][33]=a14;
+  if (res[0]!=0) res[0][34]=a01;
+  if (res[0]!=0) res[0][35]=a01;
+  if (res[0]!=0) res[0][36]=a01;
+  a19=(a01<a14);
+  a20=(a14<a01);
+  a21=(a19-a20);
+  if (res[0]!=0) res[0][37]=a21;
+  if (res[0]!=0) res[0][38]=a01;
+  if (res[0]!=0) res[0][39]=a01;
+  if (res[0]!=0) res[0][40]=a01;
+  a20=(a20+a19);
+  if (res[0]!=0) res[0][41]=a20;
+  if (res[0]!=0) res[0][42]=a01;
+  if (res[0]!=0) res[0][43]=a01;
+  if (res[0]!=0) res[0][44]=a01;
+  if (res[0]!=0) res[0][45]=a01;
+  a20=arg[2]? arg[2][2] : 0;
+  if (res[0]!=0) res[0][46]=a20;
+  if (res[0]!=0) res[0][47]=a01;
+  if (res[0]!=0) res[0][48]=a01;
+  if (res[0]!=0) res[0][49]=a01;
+  a20=arg[1]? arg[1][2] : 0;
+  if (res[0]!=0) res[0][50]=a20;
+  if (res[0]!=0) res[0][51]=a01;
+  if (res[0]!=0) res[0][52]=a01;
+  if (res[0]!=0) res[0][53]=a01;
+  a19=(a01<a20);
+  a20=(a20<a01);
+  a21=(a19-a20);
+  if (res[0]!=0) res[0][54]=a21;
+  if (res[0]!=0) res[0][55]=a01;
+  if (res[0]!=0) res[0][56]=a01;
+  if (res[0]!=0) res[0][57]=a01;
+  a20=(a20+a19);
+  if (res[0]!=0) res[0][58]=a20;
+  if (res[0]!=0) res[0][59]=a01;
+  a20=arg[0]? arg[0][3] : 0;
+  a19=cos(a20);
+  a21=(a07*a19);
+  a22=(a09*a19);
+  a21=(a21+a22);
+  a20=sin(a20);
+  a10=(a10*a20);
+  a21=(a21+a10);
+  a10=2.0000000000000001e-01;
+  a22=(a10*a19);
+  a23=(a22*a00);
+  a21=(a21+a23);
+  a23=(a22*a11);
+  a21=(a21+a23);
+  a23=(a10*a20);
+  a24=(a23*a08);
+  a21=(a21+a24);
+  a24=(a23*a15);
+  a21=(a21+a24);
+  a18=(a23*a18);
+  a21=(a21+a18);
+  a18=(a13*a20);
+  a21=(a21-a18);
+  a18=arg[2]? arg[2][3] : 0;
+  a12=(a12+a18);
+  a24=(a19*a06);
+  a24=(a22+a24);
+  a25=(a03*a20);
+  a24=(a24-a25);
+  a25=(a12*a24);
+  a25=(a21+a25);
+  a03=(a03*a19);
+  a03=(a23+a03);
+  a06=(a20*a06);
+  a03=(a03+a06);
+  a06=arg[1]? arg[1][3] : 0;
+  a26=casadi_sq(a06);
+  a16=(a16+a26);
+  a17=(a17*a06);
+  a16=(a16+a17);
+  a17=(2.*a14);
+  a17=(a17*a06);
+  a16=(a16+a17);
+  a17=(a03*a16);
+  a25=(a25-a17);
+  if (res[0]!=0) res[0][60]=a25;
+  a25=(a12*a22);
+  a25=(a21+a25);
+  a17=(a23*a16);
+  a25=(a25-a17);
+  if (res[0]!=0) res[0][61]=a25;
+  if (res[0]!=0) res[0][62]=a01;
+  if (res[0]!=0) res[0][63]=a21;
+  a07=(a07*a20);
+  a09=(a09*a20);
+  a07=(a07+a09);
+  a13=(a13*a19);
+  a07=(a07+a13);
+  a00=(a23*a00);
+  a07=(a07+a00);
+  a11=(a23*a11);
+  a07=(a07+a11);
+  a11=(a19*a08);
+  a11=(a10*a11);
+  a07=(a07-a11);
+  a15=(a19*a15);
+  a10=(a10*a15);
+  a07=(a07-a10);
+  a05=(a05*a19);
+  a05=(a05*a08);
+  a04=(a04*a05);
+  a07=(a07-a04);
+  a04=4.0000000000000002e-01;
+  a04=(a04*a19);
+  a04=(a04*a02);
+  a04=(a04*a14);
+  a07=(a07-a04);
+  a03=(a12*a03);
+  a03=(a07+a03);
+  a24=(a24*a16);
+  a03=(a03+a24);
+  a03=(-a03);
+  if (res[0]!=0) res[0][64]=a03;
+  a23=(a12*a23);
+  a23=(a07+a23);
+  a22=(a22*a16);
+  a23=(a23+a22);
+  a23=(-a23);
+  if (res[0]!=0) res[0][65]=a23;
+  if (res[0]!=0) res[0][66]=a01;
+  a07=(-a07);
+  if (res[0]!=0) res[0][67]=a07;
+  if (res[0]!=0) res[0][68]=a12;
+  if (res[0]!=0) res[0][69]=a12;
+  if (res[0]!=0) res[0][70]=a01;
+  if (res[0]!=0) res[0][71]=a12;
+  if (res[0]!=0) res[0][72]=a01;
+  if (res[0]!=0) res[0][73]=a01;
+  if (res[0]!=0) res[0][74]=a01;
+  if (res[0]!=0) res[0][75]=a18;
+  if (res[0]!=0) res[0][76]=a01;
+  if (res[0]!=0) res[0][77]=a01;
+  if (res[0]!=0) res[0][78]=a01;
+  if (res[0]!=0) res[0][79]=a06;
+  if (res[0]!=0) res[0][80]=a01;
+  if (res[0]!=0) res[0][81]=a01;
+  if (res[0]!=0) res[0][82]=a01;
+  a18=(a01<a06);
+  a06=(a06<a01);
+  a12=(a18-a06);
+  if (res[0]!=0) res[0][83]=a12;
+  if (res[0]!=0) res[0][84]=a01;
+  if (res[0]!=0) res[0][85]=a01;
+  if (res[0]!=0) res[0][86]=a01;
+  a06=(a06+a18);
+  if (res[0]!=0) res[0][87]=a06;
+  return 0;
+}
+
+int scara_tutorial_base_regressor(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+  return casadi_f12(arg, res, iw, w, mem);
+}
+
+int scara_tutorial_base_regressor_checkout(void) {
+  return 0;
+}
+
+void scara_tutorial_base_regressor_release(int mem) {
+  (void)mem;
+}
+
+void scara_tutorial_base_regressor_incref(void) {
+}
+
+void scara_tutorial_base_regressor_decref(void) {
+}
+
+casadi_int scara_tutorial_base_regressor_n_in(void) { return 3;}
+
+casadi_int scara_tutorial_base_regressor_n_out(void) { return 1;}
+
+casadi_real scara_tutorial_base_regressor_default_in(casadi_int i) {
+  switch (i) {
+    default: return 0;
+  }
+}
+
+const char* scara_tutorial_base_regressor_name_in(casadi_int i) {
+  switch (i) {
+    case 0: return "q";
+    case 1: return "qd";
+    case 2: return "qdd";
+    default: return 0;
+  }
+}
+
+const char* scara_tutorial_base_regressor_name_out(casadi_int i) {
+  switch (i) {
+    case 0: return "Yb";
+    default: return 0;
+  }
+}
+
+const casadi_int* scara_tutorial_base_regressor_sparsity_in(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s0;
+    case 1: return casadi_s0;
+    case 2: return casadi_s0;
+    default: return 0;
+  }
+}
+
+const casadi_int* scara_tutorial_base_regressor_sparsity_out(casadi_int i) {
+  switch (i) {
+    case 0: return casadi_s5;
+    default: return 0;
+  }
+}
+
+int scara_tutorial_base_regressor_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3;
+  if (sz_res) *sz_res = 1;
+  if (sz_iw) *sz_iw = 0;
+  if (sz_w) *sz_w = 0;
+  return 0;
+}
+
+int scara_tutorial_base_regressor_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+  if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
+  if (sz_res) *sz_res = 1*sizeof(casadi_real*);
+  if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
+  if (sz_w) *sz_w = 0*sizeof(casadi_real);
+  return 0;
+}
+
+/* scara_tutorial_ik:(pose[4])->(q[4x2],c,r) */
+static int casadi_f13(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem) {
   (void)arg; (void)res; (void)iw; (void)w; (void)mem;
   casadi_real a0, a1, a2, a3, a4, a5, a6, a7, a8, a9;
   a0=arg[0]? arg[0][1] : 0;
@@ -1692,7 +2511,7 @@ static int casadi_f11(const casadi_real** arg, casadi_real** res, casadi_int* iw
 }
 
 int scara_tutorial_ik(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
-  return casadi_f11(arg, res, iw, w, mem);
+  return casadi_f13(arg, res, iw, w, mem);
 }
 
 int scara_tutorial_ik_checkout(void) {
@@ -1744,7 +2563,7 @@ const casadi_int* scara_tutorial_ik_sparsity_in(casadi_int i) {
 
 const casadi_int* scara_tutorial_ik_sparsity_out(casadi_int i) {
   switch (i) {
-    case 0: return casadi_s4;
+    case 0: return casadi_s6;
     case 1: return casadi_s3;
     case 2: return casadi_s3;
     default: return 0;
@@ -1877,6 +2696,26 @@ int scara_tutorial_potential_energy_eval_work(const SCARA_TUTORIAL_REAL q[4], SC
 
 int scara_tutorial_potential_energy_eval(const SCARA_TUTORIAL_REAL q[4], SCARA_TUTORIAL_REAL PE[1]) {
   return scara_tutorial_potential_energy_eval_work(q, PE, 0, 0);
+}
+
+int scara_tutorial_regressor_eval_work(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Y[224], SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w) {
+  const SCARA_TUTORIAL_REAL *arg[SCARA_TUTORIAL_REGRESSOR_SZ_ARG] = {q, qd, qdd};
+  SCARA_TUTORIAL_REAL *res[SCARA_TUTORIAL_REGRESSOR_SZ_RES] = {Y};
+  return scara_tutorial_regressor(arg, res, iw, w, 0);
+}
+
+int scara_tutorial_regressor_eval(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Y[224]) {
+  return scara_tutorial_regressor_eval_work(q, qd, qdd, Y, 0, 0);
+}
+
+int scara_tutorial_base_regressor_eval_work(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Yb[88], SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w) {
+  const SCARA_TUTORIAL_REAL *arg[SCARA_TUTORIAL_BASE_REGRESSOR_SZ_ARG] = {q, qd, qdd};
+  SCARA_TUTORIAL_REAL *res[SCARA_TUTORIAL_BASE_REGRESSOR_SZ_RES] = {Yb};
+  return scara_tutorial_base_regressor(arg, res, iw, w, 0);
+}
+
+int scara_tutorial_base_regressor_eval(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Yb[88]) {
+  return scara_tutorial_base_regressor_eval_work(q, qd, qdd, Yb, 0, 0);
 }
 
 int scara_tutorial_ik_eval_work(const SCARA_TUTORIAL_REAL pose[4], SCARA_TUTORIAL_REAL q[8], SCARA_TUTORIAL_REAL c[1], SCARA_TUTORIAL_REAL r[1], SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w) {

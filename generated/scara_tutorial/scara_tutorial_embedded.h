@@ -227,6 +227,47 @@ int scara_tutorial_potential_energy_eval_work(const SCARA_TUTORIAL_REAL q[4], SC
 int scara_tutorial_potential_energy(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL **res, SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w, int mem);
 int scara_tutorial_potential_energy_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
 
+/* ---- scara_tutorial_regressor ------------------------------------------------------------------
+   Joint torques as a linear function of the 14 standard parameters of each joint
+   (scara_sym.parameters: m, m c, inertia about the link frame's origin, G^2 Jm, G^2 B, Fc, Fo): tau
+   = Y(q, qd, qdd) pi; Y depends on the geometry and gravity only; with pi = standard_parameters it
+   is the inverse dynamics (exact Coulomb term: Fc sign(qd) + Fo [qd != 0]).
+   in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
+   in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
+   in  qdd[4]: joint accelerations (1: rad/s^2, 2: rad/s^2, 3: m/s^2, 4: rad/s^2)
+   out Y[224]: 4x56, column-major Y[i + 4*k] (row i, column k); regressor: column k is the torque of
+         joint i per unit of standard parameter k (m1, mx1, ..., Fo1, m2, ...), in the units of tau
+         per unit of that parameter
+   work: 0 ints, 0 reals; 27 intermediate values as locals; 393 CasADi instructions */
+#define SCARA_TUTORIAL_REGRESSOR_SZ_ARG 3
+#define SCARA_TUTORIAL_REGRESSOR_SZ_RES 1
+#define SCARA_TUTORIAL_REGRESSOR_SZ_IW 0
+#define SCARA_TUTORIAL_REGRESSOR_SZ_W 0
+int scara_tutorial_regressor_eval(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Y[224]);
+int scara_tutorial_regressor_eval_work(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Y[224], SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w);
+int scara_tutorial_regressor(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL **res, SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w, int mem);
+int scara_tutorial_regressor_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
+
+/* ---- scara_tutorial_base_regressor -------------------------------------------------------------
+   The regressor's columns of the base parameters, the minimal combinations of the standard
+   parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi; valid for gravity
+   with the robot file's zero components (the base parameters are derived for that pattern).
+   in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
+   in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
+   in  qdd[4]: joint accelerations (1: rad/s^2, 2: rad/s^2, 3: m/s^2, 4: rad/s^2)
+   out Yb[88]: 4x22, column-major Yb[i + 4*k] (row i, column k); base regressor: column k is the
+         torque of joint i per unit of base parameter k (BASE_PARAMETERS names, expressions and
+         matrix)
+   work: 0 ints, 0 reals; 27 intermediate values as locals; 222 CasADi instructions */
+#define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_ARG 3
+#define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_RES 1
+#define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_IW 0
+#define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_W 0
+int scara_tutorial_base_regressor_eval(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Yb[88]);
+int scara_tutorial_base_regressor_eval_work(const SCARA_TUTORIAL_REAL q[4], const SCARA_TUTORIAL_REAL qd[4], const SCARA_TUTORIAL_REAL qdd[4], SCARA_TUTORIAL_REAL Yb[88], SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w);
+int scara_tutorial_base_regressor(const SCARA_TUTORIAL_REAL **arg, SCARA_TUTORIAL_REAL **res, SCARA_TUTORIAL_INT *iw, SCARA_TUTORIAL_REAL *w, int mem);
+int scara_tutorial_base_regressor_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT *sz_res, SCARA_TUTORIAL_INT *sz_iw, SCARA_TUTORIAL_INT *sz_w);
+
 /* ---- scara_tutorial_ik -------------------------------------------------------------------------
    Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - l1^2 -
    l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B); no joint-limit check, angles not wrapped.

@@ -178,6 +178,28 @@ int main(void) {
     check(&t, "potential_energy PE", s, out_PE, scara_tutorial_tv_potential_energy_PE[s], 1);
   }
 
+  /* regressor */
+  sizes(&t, "scara_tutorial_regressor", scara_tutorial_regressor_work, SCARA_TUTORIAL_REGRESSOR_SZ_ARG, SCARA_TUTORIAL_REGRESSOR_SZ_RES, SCARA_TUTORIAL_REGRESSOR_SZ_IW, SCARA_TUTORIAL_REGRESSOR_SZ_W);
+  for (s = 0; s < SCARA_TUTORIAL_TV_COUNT; ++s) {
+    SCARA_TUTORIAL_REAL in_q[4], in_qd[4], in_qdd[4], out_Y[224];
+    load(scara_tutorial_tv_in_q[s], in_q, 4);
+    load(scara_tutorial_tv_in_qd[s], in_qd, 4);
+    load(scara_tutorial_tv_in_qdd[s], in_qdd, 4);
+    call_ok(&t, "scara_tutorial_regressor_eval", s, scara_tutorial_regressor_eval(in_q, in_qd, in_qdd, out_Y));
+    check(&t, "regressor Y", s, out_Y, scara_tutorial_tv_regressor_Y[s], 224);
+  }
+
+  /* base_regressor */
+  sizes(&t, "scara_tutorial_base_regressor", scara_tutorial_base_regressor_work, SCARA_TUTORIAL_BASE_REGRESSOR_SZ_ARG, SCARA_TUTORIAL_BASE_REGRESSOR_SZ_RES, SCARA_TUTORIAL_BASE_REGRESSOR_SZ_IW, SCARA_TUTORIAL_BASE_REGRESSOR_SZ_W);
+  for (s = 0; s < SCARA_TUTORIAL_TV_COUNT; ++s) {
+    SCARA_TUTORIAL_REAL in_q[4], in_qd[4], in_qdd[4], out_Yb[88];
+    load(scara_tutorial_tv_in_q[s], in_q, 4);
+    load(scara_tutorial_tv_in_qd[s], in_qd, 4);
+    load(scara_tutorial_tv_in_qdd[s], in_qdd, 4);
+    call_ok(&t, "scara_tutorial_base_regressor_eval", s, scara_tutorial_base_regressor_eval(in_q, in_qd, in_qdd, out_Yb));
+    check(&t, "base_regressor Yb", s, out_Yb, scara_tutorial_tv_base_regressor_Yb[s], 88);
+  }
+
   /* ik */
   sizes(&t, "scara_tutorial_ik", scara_tutorial_ik_work, SCARA_TUTORIAL_IK_SZ_ARG, SCARA_TUTORIAL_IK_SZ_RES, SCARA_TUTORIAL_IK_SZ_IW, SCARA_TUTORIAL_IK_SZ_W);
   for (s = 0; s < SCARA_TUTORIAL_TV_COUNT; ++s) {
@@ -189,7 +211,7 @@ int main(void) {
     check(&t, "ik r", s, out_r, scara_tutorial_tv_ik_r[s], 1);
   }
 
-  printf("scara_tutorial selftest: 12 functions x %d states, %ld values, worst relative difference %.3g "
+  printf("scara_tutorial selftest: 14 functions x %d states, %ld values, worst relative difference %.3g "
          "(tolerance %.3g): %s\n", SCARA_TUTORIAL_TV_COUNT, t.values, t.worst, (double)SCARA_TUTORIAL_SELFTEST_TOL,
          t.failures ? "FAIL" : "PASS");
   return t.failures ? 1 : 0;
