@@ -19,12 +19,8 @@ ENCODER = 2 * np.pi / 2 ** 16  # position quantum [rad, or m for the prismatic j
 
 
 def tutorial():
-    """The tutorial's SCARA with the regressor Functions: the committed generated/ code, or (until it is
-    re-derived) a derivation of the robot file."""
-    robot = scara_sym.load()
-    if "base_regressor" in robot.functions:
-        return robot
-    return scara_sym.load(scara_sym.default_robot_file(), progress=lambda m: None)
+    """The tutorial's SCARA (the committed generated/ code, with the regressor Functions)."""
+    return scara_sym.load()
 
 
 def perturbed_truth(nominal):

@@ -12,7 +12,7 @@ from scara_sym.identify import write_log
 
 from test_identify import measure, perturbed_truth, tutorial
 
-ROBOT = str(scara_sym.default_robot_file())  # the robot file, as a user passes it (derived on first use, cached)
+ROBOT = "scara_tutorial"  # the shipped robot by name (its committed generated/ code); IDENTIFIED.toml is derived
 
 
 @pytest.fixture(scope="module")
