@@ -364,7 +364,14 @@ class Robot:
 
         return optimal_trajectory(self, q0, q1, objective=objective, T=T, N=N, **options)
 
-    # -- identification ---------------------------------------------------------------------------
+    def time_optimal_path(self, path, limits=None, grid=None, **options):
+        """The fastest timing of a given path under the speed, acceleration, jerk, torque and tool limits
+        (scara_sym.optimize.time_optimal_path): a TimeOptimalPath."""
+        from .optimize import time_optimal_path
+
+        return time_optimal_path(self, path, limits=limits, grid=grid, **options)
+
+    # -- identification: the experiment and the estimate (scara_sym.identify) ------------------
     def excitation(self, duration: float = 10.0, harmonics: int = 5, rate: float = 500.0, **options):
         """An excitation trajectory for parameter identification: a Fourier series per joint, at rest at
         both ends, optimised by IPOPT for the condition number of the stacked base regressor within the
