@@ -78,3 +78,17 @@ def test_bad_data_is_a_one_line_error(files, tmp_path, capsys):
     assert rc == 2 and err.count("\n") == 1
     assert "bad.csv, line 1: missing column 'tau4'" in err
     assert not (tmp_path / "x.toml").exists()
+
+
+@pytest.mark.slow
+def test_bench_identify_prints_the_ratios_and_the_whole_identification(tmp_path, capsys):
+    pytest.importorskip("pinocchio")
+    out = tmp_path / "b.json"
+    assert main(["bench-identify", "--samples", "100", "--repeat", "1", "--json", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "regressor, batch of 100" in text and "whole identification of a 20 s log at 500 Hz" in text
+    import json
+
+    res = json.loads(out.read_text())
+    assert set(res["batch_us_per_sample"]) == {"scara-sym", "scara-sym base", "pinocchio"}
+    assert res["identification"]["samples"] == 10001 and max(res["identification"]["relative_rms"]) < 0.05

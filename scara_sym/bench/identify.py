@@ -12,7 +12,7 @@ Rows (times per sample, best of `repeat` interleaved repeats, scara_sym.bench.ti
   Pinocchio calls (Pinocchio has no batch call); the same for robot.base_regressor;
 * the whole identification of a 20 s log at 500 Hz (10 001 samples, written as CSV): reading, the
   zero-phase derivatives, WLS, the consistent estimate (IPOPT) and the torque errors
-  (scara_sym.identify.identify), timed once per repeat, with the time of its parts.
+  (scara_sym.identify.identify), the best of min(3, repeat) runs, with the time of its parts.
 """
 from __future__ import annotations
 
@@ -153,7 +153,7 @@ def main(argv=None) -> int:
     ap.add_argument("--json", metavar="PATH", help="also write the figures as JSON")
     args = ap.parse_args(argv)
     robot = load(args.robot)
-    res = measure(robot, samples=args.samples, repeat=args.repeat)
+    res = measure(robot, samples=args.samples, repeat=args.repeat, log_repeat=min(3, args.repeat))
     print(format_table(res))
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=2, default=float))
