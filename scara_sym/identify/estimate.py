@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from ..checks import table
 from ..errors import InputError, ScaraSymError
 
 __all__ = ["IdentifiabilityError", "Estimate", "least_squares", "zero_speed_mask", "ZERO_SPEED_FRACTION", "RCOND"]
@@ -145,13 +146,13 @@ def _fit(R, qty, norms) -> _Fit:
 def least_squares(robot, q, qd, qdd, tau, weighted: bool = True, zero_speed=None, source: str = "data") -> Estimate:
     """The OLS or WLS estimate of `robot`'s base parameters from samples q, qd, qdd, tau (N, n) (see the
     module docstring). IdentifiabilityError when the data do not determine them; source names the data."""
-    q, qd, qdd, tau = (np.asarray(x, dtype=float) for x in (q, qd, qdd, tau))
     n = robot.n
-    for name, x in (("q", q), ("qd", qd), ("qdd", qdd), ("tau", tau)):
-        if x.ndim != 2 or x.shape[1] != n or x.shape[0] != q.shape[0]:
-            raise InputError(f"least_squares: {name} must have shape (N, {n}) like q {q.shape}, got {x.shape}")
-        if not np.all(np.isfinite(x)):
-            raise InputError(f"least_squares: {name} has non-finite values")
+    q = table(q, "q", "least_squares", expected=f"(N, {n}) samples", columns=n, row="sample")
+    qd, qdd, tau = (table(x, name, "least_squares", expected=f"(N, {n}) samples like q {q.shape}", columns=n,
+                          row="sample") for name, x in (("qd", qd), ("qdd", qdd), ("tau", tau)))
+    for name, x in (("qd", qd), ("qdd", qdd), ("tau", tau)):
+        if x.shape != q.shape:
+            raise InputError(f"least_squares: argument '{name}' must have the shape of q {q.shape}, got {x.shape}")
     bp = robot.base_parameters
     names = tuple(bp.names)
     b = len(names)
