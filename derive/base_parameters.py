@@ -50,6 +50,8 @@ PREFERENCE = ("Ixx", "Ixy", "Ixz", "Iyz", "Izz", "mx", "my", "Ia", "mz", "Iyy", 
 RANK_RTOL = 1e-9
 #: the float route's relations must hold to this, relative to the size of the columns
 FLOAT_RTOL = 1e-10
+#: the float route: a column at most this fraction of the largest is round-off, taken as zero
+ROUND_OFF = 1e-12
 
 
 @dataclass
@@ -153,6 +155,11 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
     rows = sorted({key for vec in vectors for key in vec}, key=repr)
     W = _numeric(vectors, rows, tuple(values))
     scale = np.abs(W).max(axis=0, initial=0.0)
+    if tr.domain != sp.QQ:  # float coefficients: a column of round-off (a vanished sum of cosines) is zero
+        for k in np.flatnonzero((scale > 0) & (scale <= ROUND_OFF * scale.max())):
+            vectors[k] = {}
+        W[:, scale <= ROUND_OFF * scale.max()] = 0.0
+        scale = np.abs(W).max(axis=0, initial=0.0)
     Ws = W / np.where(scale > 0, scale, 1.0)  # each column to unit size: the rank test is scale free
     n = len(vectors) // len(STANDARD_PARAMS)
     kept = sorted(_greedy(Ws, preference_order(n, subset), RANK_RTOL))  # chosen by preference, listed by joint
@@ -164,6 +171,12 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
         progress("base parameters: the regrouping coefficients solved and verified exactly")
     else:
         X = _float_relations(W, kept, dependent)
+        # do the coefficients depend on gravity? the same relations at other non-zero gravity components
+        other = [v * (1.5 + 0.25 * i) if i < n_grav else v for i, v in enumerate(values)]
+        W2 = _numeric(vectors, rows, tuple(other))
+        X2 = _float_relations(W2, kept, dependent)
+        gravity_dependent = any(abs(float(a) - float(b)) > 1e-9 * max(1.0, abs(float(a)))
+                                for ra, rb in zip(X, X2) for a, b in zip(ra, rb))
         progress("base parameters: float coefficients (angles not multiples of pi/2), verified to round-off")
     standard = [sp.Symbol(nm, real=True) for nm in reg.names]
     matrix = sp.zeros(len(kept), len(vectors))
@@ -175,7 +188,7 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
              for row, k in enumerate(kept)]
     expressions = [sp.Add(*[matrix[row, c] * standard[c] for c in range(len(vectors)) if matrix[row, c] != 0])
                    for row in range(len(kept))]
-    uses_gravity = any(s in e.free_symbols for e in matrix for s in gens[:n_grav])
+    uses_gravity = gravity_dependent if not exact else any(s in e.free_symbols for e in matrix for s in gens[:n_grav])
     symbols = {s: standard_latex(s.name) for s in standard}
     symbols.update({s: f"{s.name[0]}_{{{s.name[1:]}}}" for s in gens[n_grav:]})
     symbols.update({s: f"g_{{{s.name[1:]}}}" for s in gens[:n_grav]})

@@ -199,13 +199,16 @@ def derive_regressor(kin: Kinematics, progress=lambda msg: None, canonical: bool
         link = [tr.to_expr(x) for x in (*w, *ae, *wd, ww)]
         for r in range(i + 1):  # joints past link i do not move it
             cv, cw = [jv[a][r] for a in range(3)], [jw[a][r] for a in range(3)]
+            zero = set()
             if canonical:
                 for name, e in _row_entries(ring, cv, cw, w, ae, wd, ww).items():
                     columns[k * i + STANDARD_PARAMS.index(name)][r] = e
+                    if not e:
+                        zero.add(name)  # exactly zero: the factored form would leave round-off there
             ex = _row_entries(plain, [Jv[a, r] for a in range(3)], [Jw[a, r] for a in range(3)],
                               link[0:3], link[3:6], link[6:9], link[9])
             for name, e in ex.items():
-                Y[r, k * i + STANDARD_PARAMS.index(name)] = e
+                Y[r, k * i + STANDARD_PARAMS.index(name)] = 0 if name in zero else e
         base = k * i
         columns[base + STANDARD_PARAMS.index("Ia")][i] = tr.times_var(one, qdd[i])
         columns[base + STANDARD_PARAMS.index("Fv")][i] = tr.times_var(one, qd[i])

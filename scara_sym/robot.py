@@ -331,13 +331,17 @@ class Robot:
             data = getattr(self.module, "BASE_PARAMETERS", None)
             if data is None:
                 raise GeneratedCodeError(f"{self.name}: the generated module has no BASE_PARAMETERS; re-derive")
-            gravity = tuple(self.params[-3:])
+            gravity = tuple(float(g) for g in self.params[-3:])
             pattern = tuple(g != 0.0 for g in gravity)
-            if pattern != tuple(data["gravity_pattern"]) or (data["gravity_dependent"]
-                                                             and gravity != tuple(float(x) for x in self.module.PARAMS[-3:])):
-                raise ScaraSymError(f"{self.name}: the base parameters were derived for gravity with non-zero components "
-                                    f"{data['gravity_pattern']} (x, y, z); this robot's gravity {list(gravity)} differs: "
-                                    f"re-derive a robot file with this gravity")
+            if pattern != tuple(data["gravity_pattern"]):
+                raise ScaraSymError(f"{self.name}: the base parameters were derived for gravity whose non-zero components "
+                                    f"(x, y, z) are {data['gravity_pattern']}; this robot's gravity {list(gravity)} has "
+                                    f"others: re-derive a robot file with this gravity")
+            derived = tuple(float(x) for x in self.module.PARAMS[-3:])
+            if data["gravity_dependent"] and gravity != derived:
+                raise ScaraSymError(f"{self.name}: a base parameter's coefficient depends on gravity (e.g. a force along "
+                                    f"gravity regrouped with the masses), derived at {list(derived)}; this robot's gravity "
+                                    f"is {list(gravity)}: re-derive a robot file with this gravity")
             k = 14 * self.n
             matrix = np.zeros((len(data["names"]), k))
             for r, row in enumerate(data["matrix"]):

@@ -59,12 +59,15 @@ def test_rows_are_well_formed():
         for a in (*q.inputs, *q.outputs):
             assert not (a.kind and a.unit), (q.name, a.name)
             for d in a.shape:
-                quantities.dimension(d, 3, 48)  # every rule resolves
+                quantities.dimension(d, 3, 48, 20)  # every rule resolves
             assert not a.split or len(a.shape) == 3, (q.name, a.name)
     assert quantities.quantity("fk_p") is quantities.quantity("fk")
-    with pytest.raises(KeyError, match="no quantity 'regressor'"):
-        quantities.quantity("regressor")
-    assert [quantities.dimension(d, 6, 93) for d in (4, "n", "n+1", "14n", "10n+3", "p")] == [4, 6, 7, 84, 63, 93]
+    with pytest.raises(KeyError, match="no quantity 'mystery'"):
+        quantities.quantity("mystery")
+    assert [quantities.dimension(d, 6, 93, 58) for d in (4, "n", "n+1", "14n", "10n+3", "p", "b")] == \
+        [4, 6, 7, 84, 63, 93, 58]
+    with pytest.raises(ValueError, match="count of base parameters"):
+        quantities.dimension("b", 6, 93)
     for bad in ("n*2", "n-1", "m", "", 2.0):
         with pytest.raises(ValueError, match="not a dimension rule"):
             quantities.dimension(bad, 6)
@@ -88,7 +91,7 @@ def test_every_function_has_a_row_and_every_row_a_function(robot):
 
 
 def test_functions_have_the_rows_names_and_shapes(robot):
-    n, n_p = robot.n, len(robot.param_names)
+    n, n_p, n_b = robot.n, len(robot.param_names), len(robot.base_parameters)
     for q in _rows(robot):
         for f, parametric in ((robot.functions[q.name], False), (robot.parametric_functions[q.name], True)):
             assert f.name() == q.name + (quantities.PARAMETRIC_SUFFIX if parametric else "")
@@ -96,7 +99,7 @@ def test_functions_have_the_rows_names_and_shapes(robot):
             assert f.name_out() == q.output_names(n), f.name()
             args = list(q.inputs) + ([quantities.PARAMETER] if parametric else [])
             want_in = [a.casadi_shape(n, n_p) for a in args for _ in a.names(n)]
-            want_out = [a.casadi_shape(n) for a in q.outputs for _ in a.names(n)]
+            want_out = [a.casadi_shape(n, n_base=n_b) for a in q.outputs for _ in a.names(n)]
             assert [f.sparsity_in(i).shape for i in range(f.n_in())] == want_in, f.name()
             assert [f.sparsity_out(i).shape for i in range(f.n_out())] == want_out, f.name()
 
@@ -126,11 +129,12 @@ def test_every_robot_method_returns_the_rows_shapes(robot):
         method = getattr(robot, q.name)
         (out,) = q.outputs
         one = method(*_inputs(robot, q, rng))
-        assert np.shape(one) == out.shape_for(robot.n), q.name
+        shape = out.shape_for(robot.n, n_base=len(robot.base_parameters))
+        assert np.shape(one) == shape, q.name
         if out.shape == ():
             assert isinstance(one, float), q.name
         many = method(*_inputs(robot, q, rng, batch=7))
-        assert np.shape(many) == (7, *out.shape_for(robot.n)), q.name
+        assert np.shape(many) == (7, *shape), q.name
 
 
 def test_method_docstrings_carry_the_rows_equation():
@@ -165,8 +169,8 @@ def test_builders_follow_the_table(derivation):
 
 def test_a_closed_form_without_a_row_or_a_row_without_one_is_refused(derivation, monkeypatch):
     forms = derivation.closed_forms()
-    monkeypatch.setattr(pipeline.Derivation, "closed_forms", lambda self: {**forms, "regressor": [forms["fk"][0]]})
-    with pytest.raises(DerivationError, match=r"closed forms without a row \['regressor'\]"):
+    monkeypatch.setattr(pipeline.Derivation, "closed_forms", lambda self: {**forms, "mystery": [forms["fk"][0]]})
+    with pytest.raises(DerivationError, match=r"closed forms without a row \['mystery'\]"):
         derivation.builders
     less = {k: v for k, v in forms.items() if k != "coriolis"}
     monkeypatch.setattr(pipeline.Derivation, "closed_forms", lambda self: less)

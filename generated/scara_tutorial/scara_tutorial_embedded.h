@@ -238,7 +238,7 @@ int scara_tutorial_potential_energy_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTOR
    out Y[224]: 4x56, column-major Y[i + 4*k] (row i, column k); regressor: column k is the torque of
          joint i per unit of standard parameter k (m1, mx1, ..., Fo1, m2, ...), in the units of tau
          per unit of that parameter
-   work: 0 ints, 0 reals; 27 intermediate values as locals; 393 CasADi instructions */
+   work: 0 ints, 0 reals; 26 intermediate values as locals; 387 CasADi instructions */
 #define SCARA_TUTORIAL_REGRESSOR_SZ_ARG 3
 #define SCARA_TUTORIAL_REGRESSOR_SZ_RES 1
 #define SCARA_TUTORIAL_REGRESSOR_SZ_IW 0

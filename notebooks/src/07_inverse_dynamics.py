@@ -241,3 +241,31 @@ for s in (1, 2, 4, 5, 6, 8):
 # *minimum time*, with the torques riding their limits, takes 0.585 s (notebook 9). What the
 # motors do when the torque is not prescribed but computed by a feedback law is notebook 8's
 # subject.
+
+# %% [markdown]
+# ## The torques are linear in the parameters
+#
+# Written with the 14 *standard parameters* of each joint (mass, first moments $m c$, the inertia
+# about the link frame's origin, rotor inertia $G^2 J_m$, viscous friction $G^2 B$, Coulomb
+# friction and its offset), the inverse dynamics is a matrix times a vector: $\tau = Y(q, \dot q,
+# \ddot q)\,\pi$. The regressor $Y$ is derived symbolically with the rest and holds no masses at
+# all, only the geometry and gravity; this is what identification from measured torques rests on.
+
+# %%
+pi = robot.standard_parameters()
+Y = robot.regressor(q, qd, qdd)  # (samples, 4, 56)
+print(f"Y: {Y.shape}, |Y pi - inverse_dynamics| = {np.abs(Y @ pi - robot.inverse_dynamics(q, qd, qdd)).max():.1e} N m")
+
+# %% [markdown]
+# Not every one of the 56 parameters shows in the torques: link 1 only turns about the vertical,
+# so only one of its inertias counts, and it adds to the rotor's; the masses beyond the elbow act
+# on joint 1 only through $a_1^2 (m_2 + m_3 + m_4)$. The derivation finds the *base parameters*,
+# the combinations the torques determine, exactly (solved and verified in the lengths as
+# symbols, not by rounding a numerical factorisation), and writes them into equations.md:
+
+# %%
+bp = robot.base_parameters
+print(f"{len(bp)} base parameters of {len(bp.standard_names)}:")
+print(bp.table())
+Yb = robot.base_regressor(q, qd, qdd)
+print(f"|Y pi - Y_b pi_b| = {np.abs(Y @ pi - Yb @ bp.values(pi)).max():.1e} N m")
