@@ -27,8 +27,11 @@ A robot whose twists or constant angles are not multiples of pi/2 has float coef
 there steps 3 and 4 are done in floating point at the robot's geometry (least squares, verified to
 round-off), the expressions carry numbers for the lengths, as the rest of such a derivation does.
 The friction columns (qd_j, sign qd_j, [qd_j != 0] in row j) take part like the others; at random
-states qd_j != 0, so [qd_j != 0] is the constant 1 there (a prismatic joint along gravity has a
-constant gravity force: its Fo then regroups with the masses).
+states qd_j != 0, so [qd_j != 0] is the constant 1 there, and the base parameters are those of
+moving states (the rank at random states). A prismatic joint along gravity feels a constant gravity
+force, which moving states cannot tell from its Coulomb offset: Fo_j regroups with the masses
+(Fo3R = Fo3 - gz (m3 + m4) for the SCARA), and Y pi = Y_b pi_b holds where qd_j != 0
+(BaseSet.needs_motion); only samples at rest would separate the two.
 """
 from __future__ import annotations
 
@@ -61,7 +64,10 @@ class BaseSet:
     kept: indices of the standard parameters kept (Y_b = Y[:, kept]), ascending (joint by joint);
     names, expressions (sympy, in the standard symbols and the geometry symbols), matrix
     (b x 14 n, sympy entries in the geometry symbols); exact: found and verified in exact
-    arithmetic (False: the float route); gravity: whether a coefficient depends on gravity."""
+    arithmetic (False: the float route); gravity: whether a coefficient depends on gravity;
+    needs_motion: the joints (1-based) whose Coulomb offset Fo takes part in a regrouping (with the
+    constant gravity force along a prismatic joint): there Y pi = Y_b pi_b needs qd_j != 0, as the
+    rank at moving states does ([qd_j != 0] = 1), and at rest only static samples tell them apart."""
 
     kept: list[int]
     names: list[str]
@@ -71,6 +77,7 @@ class BaseSet:
     exact: bool
     gravity: bool
     latex: list[str]
+    needs_motion: list[int]
 
     @property
     def count(self) -> int:
@@ -193,8 +200,12 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
     symbols.update({s: f"{s.name[0]}_{{{s.name[1:]}}}" for s in gens[n_grav:]})
     symbols.update({s: f"g_{{{s.name[1:]}}}" for s in gens[:n_grav]})
     latex = [sp.latex(e, symbol_names=symbols) for e in expressions]
+    k = len(STANDARD_PARAMS)
+    fo = {k * j + STANDARD_PARAMS.index("Fo"): j + 1 for j in range(n)}
+    needs_motion = sorted({fo[c] for r in range(len(kept)) for c in range(len(vectors))
+                           if c in fo and matrix[r, c] != 0 and sum(1 for x in matrix.row(r) if x != 0) > 1})
     return BaseSet(kept=kept, names=names, standard=standard, matrix=matrix, expressions=expressions,
-                   exact=exact, gravity=uses_gravity, latex=latex)
+                   exact=exact, gravity=uses_gravity, latex=latex, needs_motion=needs_motion)
 
 
 def _pick_rows(W: np.ndarray, kept: list[int], cost: list[int]) -> list[int]:
@@ -331,6 +342,7 @@ def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_
              f"    'exact': {base.exact!r},",
              f"    'gravity_pattern': {tuple(float(v) != 0.0 for v in gravity_values)!r},",
              f"    'gravity_dependent': {base.gravity!r},",
+             f"    'needs_motion': {tuple(base.needs_motion)!r},",
              f"    'geometry': {tuple((s.name, float(v)) for s, v in sorted(geometry.items(), key=lambda kv: kv[0].name))!r},",
              "}\n"]
     return "\n".join(lines)

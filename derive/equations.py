@@ -220,6 +220,10 @@ def _regressor_section(d) -> list[str]:
     unseen = [s.name for k, s in enumerate(base.standard)
               if k not in base.kept and all(base.matrix[r, k] == 0 for r in range(base.count))]
     L += ["", "Standard parameters no torque depends on: " + (", ".join(unseen) if unseen else "none") + ".", ""]
+    if base.needs_motion:
+        L += [f"Joints {', '.join(map(str, base.needs_motion))}: a constant gravity force along the joint regroups with "
+              "its Coulomb offset, which acts only while it moves; $\\tau = Y_b \\pi_b$ holds for $\\dot q_j \\neq 0$ "
+              "(at rest only static samples tell them apart).", ""]
     return L
 
 

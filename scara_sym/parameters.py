@@ -144,7 +144,10 @@ class BaseParameters:
     standard names and the robot's geometry symbols (a1, d3, ... of equations.md; gravity gx, gy,
     gz only where a combination needs it); latex: the same in LaTeX; matrix: (b, 14 n) at this
     robot's geometry; standard_names: the 14 n names of pi; identifiable: (14 n,) bool, the
-    standard parameters that enter some base parameter; geometry: the symbols' values (m)."""
+    standard parameters that enter some base parameter; geometry: the symbols' values (m);
+    needs_motion: the joints (1-based) whose Coulomb offset Fo is regrouped with the constant gravity
+    force along it: tau = Y_b pi_b holds there only while qd_j != 0 (the base parameters are those
+    of moving states, where [qd_j != 0] = 1; at rest only static samples separate the two)."""
 
     names: tuple[str, ...]
     expressions: tuple[str, ...]
@@ -153,6 +156,7 @@ class BaseParameters:
     standard_names: tuple[str, ...]
     identifiable: np.ndarray
     geometry: tuple[tuple[str, float], ...] = ()
+    needs_motion: tuple[int, ...] = ()
 
     def __post_init__(self):
         b, k = len(self.names), len(self.standard_names)

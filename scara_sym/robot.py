@@ -350,7 +350,7 @@ class Robot:
             self._base_parameters = BaseParameters(
                 names=tuple(data["names"]), expressions=tuple(data["expressions"]), latex=tuple(data["latex"]),
                 matrix=matrix, standard_names=standard_names(self.n), identifiable=np.any(matrix != 0, axis=0),
-                geometry=tuple(data["geometry"]))
+                geometry=tuple(data["geometry"]), needs_motion=tuple(data.get("needs_motion", ())))
         return self._base_parameters
 
     # -- simulation -------------------------------------------------------------------------------

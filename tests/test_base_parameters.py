@@ -131,6 +131,23 @@ def test_tutorial_scara_closed_forms():
     assert latex["Ia3R"] == "I_{a3} + m_{3} + m_{4}" and base_parameters.base_latex("Izz1R") == "I_{zz1}^{R}"
 
 
+def test_at_rest_the_coulomb_offset_and_the_stroke_weight_part(loaded):
+    """Moving states cannot tell the SCARA's Fo3 from the weight of m3 + m4 on the vertical stroke (the rank
+    at random states is 22, not 23): Fo3R = Fo3 - gz (m3 + m4). At qd3 = 0 the offset is off and the weight
+    stays, so Y pi - Y_b pi_b is exactly that weight on joint 3, and zero on the other joints."""
+    robot = loaded["scara_tutorial"]
+    bp = robot.base_parameters
+    assert bp.needs_motion == (3,)
+    q, qd, qdd = random_states(robot, 20, seed=9)
+    qd[:, 2] = 0.0
+    pi = robot.standard_parameters()
+    diff = robot.regressor(q, qd, qdd) @ pi - robot.base_regressor(q, qd, qdd) @ bp.values(pi)
+    weight = -robot.params[-1] * (robot.spec.joints[2].mass + robot.spec.joints[3].mass)
+    np.testing.assert_allclose(diff[:, 2], weight, rtol=1e-12)
+    assert np.abs(diff[:, [0, 1, 3]]).max() < 1e-12
+    assert loaded["twisted_arm"].base_parameters.needs_motion == ()
+
+
 @pytest.fixture(scope="module")
 def tutorial_derivation():
     spec = read_robot(scara_sym.default_robot_file())

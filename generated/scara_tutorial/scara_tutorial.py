@@ -306,6 +306,7 @@ BASE_PARAMETERS = {
     'exact': True,
     'gravity_pattern': (False, False, True),
     'gravity_dependent': True,
+    'needs_motion': (3,),
     'geometry': (('a1', 0.25), ('a2', 0.2), ('d1', 0.3), ('d4', 0.1)),
 }
 

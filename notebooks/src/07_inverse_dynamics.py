@@ -268,4 +268,15 @@ bp = robot.base_parameters
 print(f"{len(bp)} base parameters of {len(bp.standard_names)}:")
 print(bp.table())
 Yb = robot.base_regressor(q, qd, qdd)
-print(f"|Y pi - Y_b pi_b| = {np.abs(Y @ pi - Yb @ bp.values(pi)).max():.1e} N m")
+moving = qd[:, 2] != 0  # the quintic starts and ends at rest
+print(f"|Y pi - Y_b pi_b| while joint 3 moves: {np.abs(Y @ pi - Yb @ bp.values(pi))[moving].max():.1e} N m")
+
+# %% [markdown]
+# One regrouping needs motion: on the vertical stroke, the weight of links 3 and 4 is a constant
+# force, and so is the Coulomb offset $F_{o3}$ while joint 3 moves; the torques of moving states
+# determine only $F_{o3} - g_z (m_3 + m_4)$. At rest ($\dot q_3 = 0$) the offset is off and the
+# weight stays, which only static samples would show (`bp.needs_motion` lists such joints):
+
+# %%
+print(f"needs motion: joint {bp.needs_motion}; at rest the difference is the weight "
+      f"{np.abs(Y @ pi - Yb @ bp.values(pi))[~moving, 2].max():.3f} N = (m3 + m4) g")
