@@ -27,8 +27,11 @@ A robot whose twists or constant angles are not multiples of pi/2 has float coef
 there steps 3 and 4 are done in floating point at the robot's geometry (least squares, verified to
 round-off), the expressions carry numbers for the lengths, as the rest of such a derivation does.
 The friction columns (qd_j, sign qd_j, [qd_j != 0] in row j) take part like the others; at random
-states qd_j != 0, so [qd_j != 0] is the constant 1 there (a prismatic joint along gravity has a
-constant gravity force: its Fo then regroups with the masses).
+states qd_j != 0, so [qd_j != 0] is the constant 1 there, and the base parameters are those of
+moving states (the rank at random states). A prismatic joint along gravity feels a constant gravity
+force, which moving states cannot tell from its Coulomb offset: Fo_j regroups with the masses
+(Fo3R = Fo3 - gz (m3 + m4) for the SCARA), and Y pi = Y_b pi_b holds where qd_j != 0
+(BaseSet.needs_motion); only samples at rest would separate the two.
 """
 from __future__ import annotations
 
@@ -50,6 +53,8 @@ PREFERENCE = ("Ixx", "Ixy", "Ixz", "Iyz", "Izz", "mx", "my", "Ia", "mz", "Iyy", 
 RANK_RTOL = 1e-9
 #: the float route's relations must hold to this, relative to the size of the columns
 FLOAT_RTOL = 1e-10
+#: the float route: a column at most this fraction of the largest is round-off, taken as zero
+ROUND_OFF = 1e-12
 
 
 @dataclass
@@ -59,7 +64,10 @@ class BaseSet:
     kept: indices of the standard parameters kept (Y_b = Y[:, kept]), ascending (joint by joint);
     names, expressions (sympy, in the standard symbols and the geometry symbols), matrix
     (b x 14 n, sympy entries in the geometry symbols); exact: found and verified in exact
-    arithmetic (False: the float route); gravity: whether a coefficient depends on gravity."""
+    arithmetic (False: the float route); gravity: whether a coefficient depends on gravity;
+    needs_motion: the joints (1-based) whose Coulomb offset Fo takes part in a regrouping (with the
+    constant gravity force along a prismatic joint): there Y pi = Y_b pi_b needs qd_j != 0, as the
+    rank at moving states does ([qd_j != 0] = 1), and at rest only static samples tell them apart."""
 
     kept: list[int]
     names: list[str]
@@ -69,6 +77,7 @@ class BaseSet:
     exact: bool
     gravity: bool
     latex: list[str]
+    needs_motion: list[int]
 
     @property
     def count(self) -> int:
@@ -153,6 +162,11 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
     rows = sorted({key for vec in vectors for key in vec}, key=repr)
     W = _numeric(vectors, rows, tuple(values))
     scale = np.abs(W).max(axis=0, initial=0.0)
+    if tr.domain != sp.QQ:  # float coefficients: a column of round-off (a vanished sum of cosines) is zero
+        for k in np.flatnonzero((scale > 0) & (scale <= ROUND_OFF * scale.max())):
+            vectors[k] = {}
+        W[:, scale <= ROUND_OFF * scale.max()] = 0.0
+        scale = np.abs(W).max(axis=0, initial=0.0)
     Ws = W / np.where(scale > 0, scale, 1.0)  # each column to unit size: the rank test is scale free
     n = len(vectors) // len(STANDARD_PARAMS)
     kept = sorted(_greedy(Ws, preference_order(n, subset), RANK_RTOL))  # chosen by preference, listed by joint
@@ -164,6 +178,12 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
         progress("base parameters: the regrouping coefficients solved and verified exactly")
     else:
         X = _float_relations(W, kept, dependent)
+        # do the coefficients depend on gravity? the same relations at other non-zero gravity components
+        other = [v * (1.5 + 0.25 * i) if i < n_grav else v for i, v in enumerate(values)]
+        W2 = _numeric(vectors, rows, tuple(other))
+        X2 = _float_relations(W2, kept, dependent)
+        gravity_dependent = any(abs(float(a) - float(b)) > 1e-9 * max(1.0, abs(float(a)))
+                                for ra, rb in zip(X, X2) for a, b in zip(ra, rb))
         progress("base parameters: float coefficients (angles not multiples of pi/2), verified to round-off")
     standard = [sp.Symbol(nm, real=True) for nm in reg.names]
     matrix = sp.zeros(len(kept), len(vectors))
@@ -175,13 +195,17 @@ def derive_base_parameters(reg: Regressor, gravity_values, const_values: dict, p
              for row, k in enumerate(kept)]
     expressions = [sp.Add(*[matrix[row, c] * standard[c] for c in range(len(vectors)) if matrix[row, c] != 0])
                    for row in range(len(kept))]
-    uses_gravity = any(s in e.free_symbols for e in matrix for s in gens[:n_grav])
+    uses_gravity = gravity_dependent if not exact else any(s in e.free_symbols for e in matrix for s in gens[:n_grav])
     symbols = {s: standard_latex(s.name) for s in standard}
     symbols.update({s: f"{s.name[0]}_{{{s.name[1:]}}}" for s in gens[n_grav:]})
     symbols.update({s: f"g_{{{s.name[1:]}}}" for s in gens[:n_grav]})
     latex = [sp.latex(e, symbol_names=symbols) for e in expressions]
+    k = len(STANDARD_PARAMS)
+    fo = {k * j + STANDARD_PARAMS.index("Fo"): j + 1 for j in range(n)}
+    needs_motion = sorted({fo[c] for r in range(len(kept)) for c in range(len(vectors))
+                           if c in fo and matrix[r, c] != 0 and sum(1 for x in matrix.row(r) if x != 0) > 1})
     return BaseSet(kept=kept, names=names, standard=standard, matrix=matrix, expressions=expressions,
-                   exact=exact, gravity=uses_gravity, latex=latex)
+                   exact=exact, gravity=uses_gravity, latex=latex, needs_motion=needs_motion)
 
 
 def _pick_rows(W: np.ndarray, kept: list[int], cost: list[int]) -> list[int]:
@@ -318,6 +342,7 @@ def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_
              f"    'exact': {base.exact!r},",
              f"    'gravity_pattern': {tuple(float(v) != 0.0 for v in gravity_values)!r},",
              f"    'gravity_dependent': {base.gravity!r},",
+             f"    'needs_motion': {tuple(base.needs_motion)!r},",
              f"    'geometry': {tuple((s.name, float(v)) for s, v in sorted(geometry.items(), key=lambda kv: kv[0].name))!r},",
              "}\n"]
     return "\n".join(lines)
