@@ -290,8 +290,10 @@ class _Progress:
 # -- running --------------------------------------------------------------------------------------
 
 def _need_dask() -> None:
+    import importlib
+
     try:
-        import dask.distributed  # noqa: F401
+        importlib.import_module("dask.distributed")
     except ImportError:
         raise StudyError("a distributed study needs Dask: pip install 'scara-sym[study]' (dask[distributed]); "
                          "without --workers/--scheduler the study runs serially with nothing more installed") from None
