@@ -93,7 +93,8 @@ def _api_names() -> set[str]:
 
 MODULES = ["scara_sym", "scara_sym.trajectory", "scara_sym.control", "scara_sym.simulate", "scara_sym.sizing",
            "scara_sym.optimize", "scara_sym.plots", "scara_sym.animation", "scara_sym.transforms",
-           "scara_sym.display", "scara_sym.parameters", "scara_sym.identify"]
+           "scara_sym.display", "scara_sym.parameters", "scara_sym.identify",
+           "scara_sym.study"]
 #: modules without __all__: their public functions and classes
 EXTRA = {"scara_sym.cartesian": ["cartesian_line", "CartesianPath"],
          "scara_sym.workspace": ["bounds", "monte_carlo", "WorkspaceBounds"],
