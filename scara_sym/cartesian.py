@@ -36,6 +36,7 @@ class CartesianPath:
     qdd: np.ndarray
     branch: str
     position_error: np.ndarray
+    timing: object = None  # the TimeOptimalPath of duration="min" (None otherwise)
 
     @property
     def positions(self) -> np.ndarray:
@@ -64,45 +65,37 @@ def _scaling(t: np.ndarray, kind: str):
     raise InputError(f"cartesian_line: scaling must be 'quintic' or 'trapezoidal', got {kind!r}")
 
 
+def _ends(robot, start, end):
+    """The two poses as (x, y, z, yaw) each; InputError for a batch."""
+    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
+    ends = []
+    for name, pose in (("start", start), ("end", end)):
+        X, _tilt, batch = poses_to_xyzyaw(pose, tool_down)
+        if batch:
+            raise InputError(f"cartesian_line: {name} must be one pose, got a batch of {len(X)}")
+        ends.append(X[0])
+    return ends
+
+
 def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_start=None,
-                   check_speed: bool = True) -> CartesianPath:
-    """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t.
-
-    t: (N,) strictly increasing times [s], N >= 2; scaling: "quintic" or "trapezoidal"; q_start:
-    (n,) the configuration whose elbow branch the path keeps (None: the first); check_speed:
-    LimitError when a joint needs more than its motor's speed. Returns a CartesianPath."""
-    fname = "cartesian_line"
-    t = time_vector(t, fname)
-    if q_start is not None:
-        q_start = state_vector(q_start, robot.n, "q_start", fname)
-    tool_down = robot.closed_form_ik.g["tool_down"] if robot.has_closed_form_ik else False
-    ends = []
-    for name, pose in (("start", start), ("end", end)):
-        X, tilt, batch = poses_to_xyzyaw(pose, tool_down)
-        if batch:
-            raise InputError(f"cartesian_line: {name} must be one pose, got a batch of {len(X)}")
-        ends.append(X[0])
-    p0, p1 = ends
-    s, ds, dds = _scaling(t, scaling)
-    dyaw = _wrap(p1[3] - p0[3])
-    poses = np.empty((len(t), 4))
-    poses[:, :3] = p0[:3] + s[:, None] * (p1[:3] - p0[:3])
-    poses[:, 3] = p0[3] + s * dyaw
-    vel = np.empty((len(t), 4))
-    vel[:, :3] = ds[:, None] * (p1[:3] - p0[:3])
-    vel[:, 3] = ds * dyaw
-
+def ik_on_one_branch(robot: RobotLike, poses, q_start=None, who: str = "cartesian_line", t=None):
+    """The closed-form IK of every pose (N, 4) [x, y, z, yaw] on ONE elbow branch: the one nearest
+    q_start at the first pose (or the first), followed to the nearest solution on that branch at each
+    next pose. Returns (q (N, n), branch). UnreachableError (with .sample) at the first pose out of
+    reach, or where the branch becomes unavailable; `who` and the times t (N,) (None: none) name it."""
+    poses = np.asarray(poses, dtype=float)
+    N = len(poses)
+    at = (lambda k: f" (t = {t[k]:.3f} s" if t is not None else " (")
     results, _ = robot.closed_form_ik.solve(poses)
     for k, res in enumerate(results):
         if isinstance(res, ScaraSymError):
             x, y, z, yaw = poses[k]
-            err = UnreachableError(f"cartesian_line: the line leaves the workspace at sample {k} of {len(t)} "
-                                   f"(t = {t[k]:.3f} s, tool at ({x:.4f}, {y:.4f}, {z:.4f}) m, yaw {math.degrees(yaw):.2f} deg): "
-                                   + "; ".join(getattr(res, "reasons", (str(res),))))
+            err = UnreachableError(f"{who}: the line leaves the workspace at sample {k} of {N}{at(k)}"
+                                   f"{', ' if t is not None else ''}tool at ({x:.4f}, {y:.4f}, {z:.4f}) m, yaw "
+                                   f"{math.degrees(yaw):.2f} deg): " + "; ".join(getattr(res, "reasons", (str(res),))))
             err.sample = k
             raise err
     # one branch for the whole path: the one nearest q_start at the first sample (or the first)
@@ -112,19 +105,59 @@ def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_
     else:
         pick = int(np.argmin(np.linalg.norm(first.q - q_start, axis=1)))
     branch = first.branch[pick]
-    q = np.empty((len(t), robot.n))
+    q = np.empty((N, robot.n))
     q[0] = first.q[pick]
-    for k in range(1, len(t)):
+    for k in range(1, N):
         res = results[k]
         ok = [i for i, b in enumerate(res.branch) if b == branch or b == "elbow 0" or branch == "elbow 0"]
         if not ok:
             why = "; ".join(res.rejected) or "no solution on this branch"
-            raise UnreachableError(f"cartesian_line: sample {k} of {len(t)} (t = {t[k]:.3f} s): the {branch} branch "
-                                   f"is not available ({why}); the other branch would flip the elbow mid-path")
+            where = f" (t = {t[k]:.3f} s)" if t is not None else ""
+            err = UnreachableError(f"{who}: sample {k} of {N}{where}: the {branch} branch is not available ({why}); "
+                                   f"the other branch would flip the elbow mid-path")
+            err.sample = k
+            raise err
         i = min(ok, key=lambda i: float(np.linalg.norm(res.q[i] - q[k - 1])))
         if branch == "elbow 0" and res.branch[i] != "elbow 0":
             branch = res.branch[i]
         q[k] = res.q[i]
+    return q, branch
+
+
+def cartesian_line(robot: RobotLike, start, end, t=None, scaling: str = "quintic", q_start=None,
+                   check_speed: bool = True, duration=None, limits=None, grid=None) -> CartesianPath:
+    """The straight line from pose `start` to pose `end` (4x4 or (x, y, z, yaw)) over the time vector t.
+
+    t: (N,) strictly increasing times [s], N >= 2; scaling: "quintic" or "trapezoidal"; q_start:
+    (n,) the configuration whose elbow branch the path keeps (None: the first); check_speed:
+    LimitError when a joint needs more than its motor's speed. Returns a CartesianPath.
+
+    duration="min": the fastest timing of the same line within the limits instead of a time scaling
+    (robot.time_optimal_path, at rest at both ends; `limits` and `grid` go to it); t is then the
+    number of samples (default 101), spread evenly over the minimum duration, and `timing` holds the
+    TimeOptimalPath."""
+    fname = "cartesian_line"
+    if duration is not None:
+        if duration != "min":
+            raise InputError(f"{fname}: duration must be None (the times t set it) or 'min' (the fastest timing "
+                             f"within the limits), got {duration!r}")
+        return _min_time_line(robot, start, end, t, q_start, limits, grid)
+    if t is None:
+        raise InputError(f"{fname}: give the times t (or duration='min' for the fastest timing)")
+    t = time_vector(t, fname)
+    if q_start is not None:
+        q_start = state_vector(q_start, robot.n, "q_start", fname)
+    p0, p1 = _ends(robot, start, end)
+    s, ds, dds = _scaling(t, scaling)
+    dyaw = _wrap(p1[3] - p0[3])
+    poses = np.empty((len(t), 4))
+    poses[:, :3] = p0[:3] + s[:, None] * (p1[:3] - p0[:3])
+    poses[:, 3] = p0[3] + s * dyaw
+    vel = np.empty((len(t), 4))
+    vel[:, :3] = ds[:, None] * (p1[:3] - p0[:3])
+    vel[:, 3] = ds * dyaw
+
+    q, branch = ik_on_one_branch(robot, poses, q_start, fname, t)
     # joint velocities from the task velocity: [vx, vy, vz, wz] = J_task qd
     J = robot.jacobian(q)
     Jt = J[:, [0, 1, 2, 5], :]
@@ -148,3 +181,21 @@ def cartesian_line(robot: RobotLike, start, end, t, scaling: str = "quintic", q_
                              f"{first_k}; stretch the duration by at least {over.max():.2f}x")
     err = np.linalg.norm(robot.fk(q)[:, :3, 3] - poses[:, :3], axis=1)
     return CartesianPath(t=t, poses=poses, q=q, qd=qd, qdd=qdd, branch=branch, position_error=err)
+
+
+def _min_time_line(robot, start, end, samples, q_start, limits, grid) -> CartesianPath:
+    """cartesian_line(..., duration="min"): the line timed by robot.time_optimal_path, sampled evenly in time."""
+    fname = "cartesian_line"
+    ends = _ends(robot, start, end)
+    N = 101 if samples is None else samples
+    if np.ndim(N) != 0 or int(N) != N or N < 2:
+        raise InputError(f"{fname}: with duration='min', t is the number of samples (>= 2), got {samples!r}")
+    if q_start is not None:
+        q_start = state_vector(q_start, robot.n, "q_start", fname)
+    res = robot.time_optimal_path(np.array(ends), limits=limits, grid=grid, cartesian=True, q_ref=q_start)
+    t = np.linspace(0.0, res.duration, int(N))
+    s, _sd, q, qd, qdd = res.sample(t)
+    poses = res.path.poses(s)[0]
+    err = np.linalg.norm(robot.fk(q)[:, :3, 3] - poses[:, :3], axis=1)
+    return CartesianPath(t=t, poses=poses, q=q, qd=qd, qdd=qdd, branch=res.path.branch, position_error=err,
+                         timing=res)
