@@ -305,13 +305,13 @@ class Robot:
     def regressor(self, q, qd, qdd) -> np.ndarray:
         """tau = Y(q, qd, qdd) pi, pi the 14 n standard parameters (scara_sym.parameters, robot.standard_parameters()):
         (n, 14 n) or (N, n, 14 n). Y depends on the geometry and gravity only."""
-        return self._fast["regressor"](q, qd, qdd)
+        return self._fast["regressor"].call(q, qd, qdd)
 
     def base_regressor(self, q, qd, qdd) -> np.ndarray:
         """tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi: the columns of the base parameters (robot.base_parameters):
         (n, b) or (N, n, b). ScaraSymError when this variant's gravity breaks what the base parameters hold for."""
         self.base_parameters  # noqa: B018  (checks the gravity pattern)
-        return self._fast["base_regressor"](q, qd, qdd)
+        return self._fast["base_regressor"].call(q, qd, qdd)
 
     def standard_parameters(self) -> np.ndarray:
         """pi of this robot (14 n,): scara_sym.parameters.standard_parameters of its spec (variants included)."""
