@@ -56,7 +56,9 @@ def _build(p, parametric):
     variables = {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "pose": pose}
     out = {}
     for name, (ins, outs, builder, doc) in SIGNATURES.items():
-        if builder is None:  # forward dynamics: factorise M, never invert it
+        if name == "base_regressor":  # the regressor's columns of the base parameters
+            exprs = [_regressor(q, qd, qdd, pv, k)[0][:, list(BASE_PARAMETERS["kept"])]]
+        elif builder is None:  # forward dynamics: factorise M, never invert it
             M = _mass_matrix(q, pv, k)[0]
             h = _inverse_dynamics(q, qd, [0] * N, pv, k)[0]
             exprs = [_solve_spd(M, tau - h)]

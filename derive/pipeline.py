@@ -83,7 +83,6 @@ class Derivation:
             "kinetic_energy": [sp.Matrix([[d.kinetic]])],
             "potential_energy": [sp.Matrix([[d.potential]])],
             "regressor": [self.reg.Y],
-            "base_regressor": [self.reg.Y.extract(list(range(n)), self.base.kept)],
         }
         if self.ik is not None:
             ik = self.ik
@@ -121,7 +120,7 @@ class Derivation:
 
 #: closed forms not grouped by trig factor: not polynomials in sin/cos (arccos, square roots), or kept
 #: factored (the regressors: link quantities shared, see derive/regressor.py)
-_NOT_TRIG_POLYNOMIALS = ("ik", "regressor", "base_regressor")
+_NOT_TRIG_POLYNOMIALS = ("ik", "regressor")
 
 
 def _progress_default(msg: str) -> None:

@@ -113,7 +113,8 @@ class Quantity:
     title: its heading in equations.md; doc: one line of purpose; formula: the equation (plain
     text); note: what else a caller must know. method: a Robot method of the same name wraps it.
     builder: derive/pipeline.py holds its closed form (False: the generated module composes it
-    from other rows). closed_form_ik: only for chains with a closed-form IK (the SCARA family)."""
+    from other rows: forward dynamics from M and the inverse dynamics, the base regressor from the
+    regressor's columns). closed_form_ik: only for chains with a closed-form IK (the SCARA family)."""
 
     name: str
     title: str
@@ -210,7 +211,8 @@ QUANTITIES: tuple[Quantity, ...] = (
                                    "base parameter k (BASE_PARAMETERS names, expressions and matrix)",
                                    index=("i", "k")),),
              note="valid for gravity with the robot file's zero components (the base parameters are derived for "
-                  "that pattern)"),
+                  "that pattern); the generated module takes the columns BASE_PARAMETERS['kept'] of the regressor",
+             builder=False),
     Quantity("ik", "Inverse kinematics", "Closed-form inverse kinematics of a SCARA pose, both elbow branches",
              "cos B = (|w|^2 - l1^2 - l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)",
              (Arg("pose", (4,), "x, y, z of the tool point and yaw = atan2(T[1], T[0]) of the tool frame",

@@ -752,74 +752,6 @@ def _regressor(q, qd, qdd, p, k):
     ]
 
 
-def _base_regressor(q, qd, qdd, p, k):
-    """The regressor's columns of the base parameters, the minimal combinations of the standard
-    parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi"""
-    q1 = q[0]
-    q2 = q[1]
-    q4 = q[3]
-    qd1 = qd[0]
-    qd2 = qd[1]
-    qd3 = qd[2]
-    qd4 = qd[3]
-    qdd1 = qdd[0]
-    qdd2 = qdd[1]
-    qdd3 = qdd[2]
-    qdd4 = qdd[3]
-    gx = p[60]
-    gy = p[61]
-    x0 = _lt0(qd1)
-    x1 = _gt0(qd1)
-    x2 = qdd1 + qdd2
-    x3 = ca.cos(q2)
-    x4 = x3*a1
-    x5 = qd1**2
-    x6 = qd2**2
-    x7 = 2*qd1
-    x8 = x7*qd2
-    x9 = x5 + x6 + x8
-    x10 = ca.sin(q2)
-    x11 = x10*a1
-    x12 = x4*qdd1
-    x13 = ca.sin(q1)
-    x14 = x13*x3
-    x15 = x14*gx
-    x16 = ca.cos(q1)
-    x17 = x16*gx
-    x18 = x10*x17
-    x19 = x10*gy
-    x20 = x13*x19
-    x21 = x11*x5
-    x22 = x16*x3*gy
-    x23 = x12 + x15 + x18 + x20 + x21 - x22
-    x24 = x11*qdd1
-    x25 = x17*x3
-    x26 = x14*gy
-    x27 = x16*x19
-    x28 = x4*x5
-    x29 = x10*x13*gx
-    x30 = x25 + x26 + x27 + x28 - x24 - x29
-    x31 = x2 + qdd4
-    x32 = ca.cos(q4)
-    x33 = x32*a2
-    x34 = ca.sin(q4)
-    x35 = x33 + x32*x4 - x11*x34
-    x36 = x34*a2
-    x37 = x36 + x11*x32 + x34*x4
-    x38 = x9 + qd4**2 + x7*qd4 + 2*qd2*qd4
-    x39 = x12*x32 + x15*x32 + x18*x32 + x20*x32 + x21*x32 + x25*x34 + x26*x34 + x27*x34 + x28*x34 + x33*qdd1 + x33*qdd2 + x36*x5 + x36*x6 + x36*x8 - x22*x32 - x24*x34 - x29*x34
-    x40 = x12*x34 + x15*x34 + x18*x34 + x20*x34 + x21*x34 + x24*x32 + x29*x32 + x36*qdd1 + x36*qdd2 - x32*x5*a2 - x32*x6*a2 - x10*x16*x32*gy - x13*x3*x32*gy - x16*x3*x32*gx - x16*x3*x34*gy - x3*x32*x5*a1 - 2*x32*a2*qd1*qd2
-    x41 = _lt0(qd2)
-    x42 = _gt0(qd2)
-    x43 = _lt0(qd3)
-    x44 = _gt0(qd3)
-    x45 = _lt0(qd4)
-    x46 = _gt0(qd4)
-    return [
-        _matrix([[qdd1, qd1, x1 - x0, x0 + x1, x23 + x2*x4 - x11*x9, x30 - x11*x2 - x4*x9, x2, 0, 0, 0, 0, 0, 0, 0, 0, x39 + x31*x35 - x37*x38, -x40 - x31*x37 - x35*x38, x31, 0, 0, 0, 0], [0, 0, 0, 0, x23, x30, x2, qdd2, qd2, x42 - x41, x41 + x42, 0, 0, 0, 0, x39 + x31*x33 - x36*x38, -x40 - x31*x36 - x33*x38, x31, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd3, qd3, x44 - x43, x43 + x44, 0, 0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, x39, -x40, x31, qdd4, qd4, x46 - x45, x45 + x46]]),  # Yb
-    ]
-
-
 def _ik(pose, p, k):
     """Closed-form inverse kinematics of a SCARA pose, both elbow branches: cos B = (|w|^2 - l1^2 -
     l2^2) / (2 l1 l2), elbow angle B = +-acos(cos B)"""
@@ -916,7 +848,7 @@ SIGNATURES = {
                   "Joint torques as a linear function of the 14 standard parameters of each joint "
                   "(scara_sym.parameters: m, m c, inertia about the link frame's origin, G^2 Jm, G^2 "
                   "B, Fc, Fo): tau = Y(q, qd, qdd) pi"),
-    "base_regressor": (["q", "qd", "qdd"], ["Yb"], "base_regressor",
+    "base_regressor": (["q", "qd", "qdd"], ["Yb"], None,
                        "The regressor's columns of the base parameters, the minimal combinations of "
                        "the standard parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, "
                        "pi_b = matrix pi"),
@@ -935,7 +867,9 @@ def _build(p, parametric):
     variables = {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "pose": pose}
     out = {}
     for name, (ins, outs, builder, doc) in SIGNATURES.items():
-        if builder is None:  # forward dynamics: factorise M, never invert it
+        if name == "base_regressor":  # the regressor's columns of the base parameters
+            exprs = [_regressor(q, qd, qdd, pv, k)[0][:, list(BASE_PARAMETERS["kept"])]]
+        elif builder is None:  # forward dynamics: factorise M, never invert it
             M = _mass_matrix(q, pv, k)[0]
             h = _inverse_dynamics(q, qd, [0] * N, pv, k)[0]
             exprs = [_solve_spd(M, tau - h)]

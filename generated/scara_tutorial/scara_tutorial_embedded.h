@@ -251,14 +251,15 @@ int scara_tutorial_regressor_work(SCARA_TUTORIAL_INT *sz_arg, SCARA_TUTORIAL_INT
 /* ---- scara_tutorial_base_regressor -------------------------------------------------------------
    The regressor's columns of the base parameters, the minimal combinations of the standard
    parameters the torques determine: tau = Y_b(q, qd, qdd) pi_b, pi_b = matrix pi; valid for gravity
-   with the robot file's zero components (the base parameters are derived for that pattern).
+   with the robot file's zero components (the base parameters are derived for that pattern); the
+   generated module takes the columns BASE_PARAMETERS['kept'] of the regressor.
    in  q[4]: joint positions (1: rad, 2: rad, 3: m, 4: rad)
    in  qd[4]: joint velocities (1: rad/s, 2: rad/s, 3: m/s, 4: rad/s)
    in  qdd[4]: joint accelerations (1: rad/s^2, 2: rad/s^2, 3: m/s^2, 4: rad/s^2)
    out Yb[88]: 4x22, column-major Yb[i + 4*k] (row i, column k); base regressor: column k is the
          torque of joint i per unit of base parameter k (BASE_PARAMETERS names, expressions and
          matrix)
-   work: 0 ints, 0 reals; 27 intermediate values as locals; 222 CasADi instructions */
+   work: 0 ints, 0 reals; 25 intermediate values as locals; 219 CasADi instructions */
 #define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_ARG 3
 #define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_RES 1
 #define SCARA_TUTORIAL_BASE_REGRESSOR_SZ_IW 0
