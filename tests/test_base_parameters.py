@@ -83,8 +83,10 @@ def test_puma560(robots):
     robot = scara_sym.load(PUMA, progress=lambda m: None)  # the session's cache (test_six_axis derives it too)
     _check(robot)
     assert len(robot.base_parameters) == 58  # rank at random states: 36 inertial, 40 with rotors, 52 with Fv, Fc
-    inertial = _columns(robot.n, INERTIAL_PARAMS)
-    assert numerical_rank(_stack(robot, inertial)) == 36
+    Y = _stack(robot)
+    for names, count in ((INERTIAL_PARAMS, 36), ((*INERTIAL_PARAMS, "Ia"), 40), ((*INERTIAL_PARAMS, "Ia", "Fv", "Fc"), 52)):
+        assert numerical_rank(Y[:, _columns(robot.n, names)]) == count
+    assert robot.base_parameters.needs_motion == ()  # no prismatic joint: every Fo is a base parameter
 
 
 def test_expressions_are_the_matrix(loaded):
