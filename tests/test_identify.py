@@ -196,3 +196,17 @@ def test_robot_file_text_from_outside_is_escaped():
     lines = text.splitlines()
     assert sum(line == "[[joint]]" for line in lines) == spec.n  # no table injected by the description or comment
     assert lines[0].startswith("# from log") and lines[1].startswith("name = ")  # the comment stayed one line
+
+
+def test_samples_at_rest_never_enter_the_fit_even_with_no_threshold(setup):
+    # the excitation starts and ends at rest; the SCARA's stroke regroups Fo3 with the weight it
+    # carries (BaseParameters.needs_motion), which Y_b pi_b matches only while joint 3 moves: with
+    # zero_speed=0 those samples must still be left out, so the noise-free truth is fitted exactly
+    nominal, true, exc = setup["nominal"], setup["true"], setup["exc"]
+    assert 3 in nominal.base_parameters.needs_motion
+    qd = np.where(np.abs(exc.qd) < 1e-6, 0.0, exc.qd)  # the rest at both ends, as a log reads it
+    assert np.sum(qd[:, 2] == 0) >= 2
+    tau = true.inverse_dynamics(exc.q, qd, exc.qdd)
+    est = I.least_squares(nominal, exc.q, qd, exc.qdd, tau, weighted=False, zero_speed=0.0)
+    truth = nominal.base_parameters.values(true.standard_parameters())
+    np.testing.assert_allclose(est.values, truth, rtol=1e-7, atol=1e-9)

@@ -78,7 +78,7 @@ class Estimate:
 
 
 def zero_speed_mask(qd, zero_speed=None) -> tuple[np.ndarray, np.ndarray]:
-    """(keep (N, n) bool, thresholds (n,)): rows with |qd_j| >= the joint's threshold."""
+    """(keep (N, n) bool, thresholds (n,)): rows with |qd_j| >= the joint's threshold and qd_j != 0."""
     qd = np.asarray(qd, dtype=float)
     peak = np.abs(qd).max(axis=0)
     if zero_speed is None:
@@ -88,6 +88,10 @@ def zero_speed_mask(qd, zero_speed=None) -> tuple[np.ndarray, np.ndarray]:
         if np.any(~np.isfinite(thr)) or np.any(thr < 0):
             raise InputError(f"least_squares: zero_speed must be >= 0 (one number or one per joint), got {zero_speed!r}")
     keep = np.abs(qd) >= thr
+    # a joint at rest never gives a row, whatever the threshold: its Coulomb force there is anything
+    # up to breakaway, and the base parameters of a joint in BaseParameters.needs_motion (the SCARA's
+    # stroke: Fo3 regrouped with the weight it carries) hold only while it moves
+    keep &= qd != 0
     keep &= peak > 0  # a joint that never moves gives no rows
     return keep, thr
 
