@@ -176,20 +176,20 @@ class _Chunked:
         maps = sorted(maps, key=lambda m: -m[0])
         self.sizes = [size for size, _ in maps]
         self.maps = [fm for _, fm in maps]
-        self._calls = [fm.buffer() for fm in self.maps]
+        self.buffers = [fm.buffer() for fm in self.maps]
         K = self.sizes[0]
         self._pads = [np.zeros((K, s)) for s in in_sizes]
         spare = [np.zeros(K * sz) for sz in out_sizes]
         # per map: its padded inputs, and outputs of the engine's own to point at between calls
         self._pad_views = [[memoryview(p[:size].reshape(-1)) for p in self._pads] for size in self.sizes]
         self._spare_views = [[memoryview(o[:size * sz]) for o, sz in zip(spare, out_sizes)] for size in self.sizes]
-        for which in range(len(self._calls)):
+        for which in range(len(self.buffers)):
             self._park(which)
 
     def _park(self, which: int) -> None:
         """Point a map's buffer at memory of the engine's own, so that it never keeps pointers
         into a caller's arrays (which may be freed) between calls."""
-        buf = self._calls[which][0]
+        buf = self.buffers[which][0]
         for i, m in enumerate(self._pad_views[which]):
             buf.set_arg(i, m)
         for j, m in enumerate(self._spare_views[which]):
@@ -219,7 +219,7 @@ class _Chunked:
         try:
             for which, start in calls:
                 size = self.sizes[which]
-                buf, trig = self._calls[which]
+                buf, trig = self.buffers[which]
                 stop = start + size
                 # every pointer is set right before each evaluation
                 if stop <= N:
@@ -312,7 +312,14 @@ class FastFunction:
 
     @property
     def engine(self) -> str | None:
+        """Which engine evaluates this Function: "compiled", "interpreted", or None (not built yet)."""
         return None if self._engine is None else self._engine.kind
+
+    @property
+    def engine_object(self):
+        """The engine itself, for inspection: `single` (the Function of one point), and for the
+        compiled engine `sizes`, `plan(N)` and `buffers` (the mapped Functions' buffer calls)."""
+        return self._engine
 
     def __repr__(self):
         return f"<FastFunction {self.name} ({self.engine or 'not built yet'})>"

@@ -149,6 +149,12 @@ class Robot:
         return self._backend.description
 
     @property
+    def calls(self):
+        """name -> the call object behind each method (scara_sym._calls.FastFunction: `engine`,
+        `native`, `call`, `engine_object`), read-only; for inspection and diagnostics."""
+        return types.MappingProxyType(self._fast)
+
+    @property
     def parametric_functions(self) -> dict:
         """name -> casadi.Function taking the parameter vector p as its last input."""
         if self._parametric is None:

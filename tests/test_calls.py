@@ -62,7 +62,7 @@ def test_backend_names(interp, comp):
     assert interp.backend == "interpreted (casadi SX VM)"
     assert comp.backend.startswith("compiled (") and "cache" in comp.backend
     for name in METHOD_ARGS:
-        assert interp._fast[name].engine == "interpreted"
+        assert interp.calls[name].engine == "interpreted"
 
 
 def test_unknown_backend_is_refused(monkeypatch):
@@ -81,7 +81,7 @@ def test_compiled_and_interpreted_agree(interp, comp, method):
     s = _states(300, seed=1)
     batch_c, batch_i = _call(comp, method, s), _call(interp, method, s)
     np.testing.assert_allclose(batch_c, batch_i, rtol=1e-13, atol=1e-13)
-    assert comp._fast[method].engine == "compiled"
+    assert comp.calls[method].engine == "compiled"
     for i in (0, 17, 299):
         single_c, single_i = _call(comp, method, s, i), _call(interp, method, s, i)
         np.testing.assert_allclose(single_c, single_i, rtol=1e-13, atol=1e-13)
@@ -116,7 +116,7 @@ def test_batch_sizes(interp, comp, N):
 @needs_cc
 def test_chunk_plan(comp):
     comp.fk(np.zeros((2, 4)))
-    eng = comp._fast["fk"]._engine
+    eng = comp.calls["fk"].engine_object
     assert eng.sizes == [K, k]
     assert len(eng.plan(10_000)) == -(-10_000 // K)
     assert eng.plan(1) == [(1, 0)]
@@ -133,8 +133,8 @@ def test_a_batch_does_not_change_its_inputs_and_the_buffers_keep_no_pointers(com
         np.testing.assert_array_equal(s[a], before[a])
     del s
     # between calls the mapped buffers point at the engine's own memory: a stray evaluation is harmless
-    eng = comp._fast["inverse_dynamics"]._engine
-    for _, trig in eng._calls:
+    eng = comp.calls["inverse_dynamics"].engine_object
+    for _, trig in eng.buffers:
         trig()
     assert np.isfinite(tau).all()
 
@@ -178,7 +178,7 @@ def test_batch_of_one_and_other_inputs(backend):
     assert robot.kinetic_energy(Q, Q).shape == (3,)
     assert robot.kinetic_energy(np.zeros((0, 4)), np.zeros((0, 4))).shape == (0,)
     with pytest.raises(scara_sym.InputError, match="expected 3 arguments"):
-        robot._fast["inverse_dynamics"](q, q, q, q)
+        robot.calls["inverse_dynamics"](q, q, q, q)
     with pytest.raises(scara_sym.InputError, match="'q' must be numbers"):
         robot.fk(["a", "b", "c", "d"])
 
@@ -401,7 +401,7 @@ def test_a_failing_build_falls_back_with_a_warning(monkeypatch, tmp_path, interp
         T = robot.fk(q)
     np.testing.assert_array_equal(T, interp.fk(q))
     assert robot.backend.startswith("interpreted (casadi SX VM; compiling fk failed")
-    assert {ff.engine for ff in robot._fast.values()} == {"interpreted"}
+    assert {ff.engine for ff in robot.calls.values()} == {"interpreted"}
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         np.testing.assert_array_equal(robot.jacobian(np.stack([q, q])), interp.jacobian(np.stack([q, q])))
@@ -424,7 +424,7 @@ def native(comp):
     s = _states(1, 3)
     for method in FAST_PATHS:
         _call(comp, method, s, 0)
-    if comp._fast["fk"].native is None:
+    if comp.calls["fk"].native is None:
         pytest.skip(f"no native call path here: {comp.backend}")
     return comp
 
@@ -434,9 +434,9 @@ def test_native_path_is_used_and_matches_the_casadi_calls(native, interp):
     Function's own casadi call, to round-off the plain SX Function call (the interpreter)."""
     s = _states(40, 11)
     for method in FAST_PATHS:
-        ff = native._fast[method]
+        ff = native.calls[method]
         assert ff.native is not None and ff.call is ff.native, method
-        single = ff._engine.single
+        single = ff.engine_object.single
         args = METHOD_ARGS[method].split()
         batch = _call(native, method, s)
         for i in range(0, 40, 7):
@@ -458,7 +458,7 @@ def test_native_path_is_used_and_matches_the_casadi_calls(native, interp):
 def test_native_batch_equals_the_chunked_engine(native):
     s = _states(K + 77, 5)
     for method in ("inverse_dynamics", "fk", "kinetic_energy", "link_frames"):
-        ff = native._fast[method]
+        ff = native.calls[method]
         arrays = [np.ascontiguousarray(s[a]) for a in METHOD_ARGS[method].split()]
         ours, theirs = ff.call(*arrays), ff._batch(arrays, len(arrays[0]))
         for a, b in zip(ours if isinstance(ours, tuple) else [ours], theirs if isinstance(theirs, tuple) else [theirs]):
@@ -487,7 +487,7 @@ def test_native_path_takes_other_arrays_the_python_way(native):
     np.testing.assert_array_equal(native.mass_matrix(np.tile(np.repeat(q, 2), (5, 1))[:, ::2]), np.broadcast_to(want, (5, 4, 4)))
     assert native.mass_matrix(np.zeros((0, 4))).shape == (0, 4, 4)
     with pytest.raises(scara_sym.InputError, match="expected 3 arguments"):
-        native._fast["inverse_dynamics"].call(q, q)
+        native.calls["inverse_dynamics"].call(q, q)
     with pytest.raises(scara_sym.InputError, match=r"must have shape \(4,\) or \(N, 4\), got shape \(5,\)"):
         native.fk(np.zeros(5))
 
@@ -498,7 +498,7 @@ def test_native_path_refuses_every_non_finite_input_element(native, value):
     element (also q1 of the torques, which the SCARA's torques do not depend on), single and batch."""
     z = np.array([0.3, -0.7, 0.12, 1.1])
     for method in FAST_PATHS:
-        args = native._fast[method].in_names
+        args = native.calls[method].in_names
         for a, name in enumerate(args):
             for e in range(4):
                 xs = [z.copy() for _ in args]
@@ -518,7 +518,7 @@ def test_without_the_native_path_the_buffers_are_used(monkeypatch, interp):
     robot = scara_sym.load(backend=plain)
     q = np.array([0.3, -0.7, 0.12, 1.1])
     np.testing.assert_allclose(robot.inverse_dynamics(q, q, q), interp.inverse_dynamics(q, q, q), rtol=1e-13)
-    ff = robot._fast["inverse_dynamics"]
+    ff = robot.calls["inverse_dynamics"]
     assert ff.engine == "compiled" and ff.native is None
     assert "no native call path (left out (native=False))" in robot.backend
     with pytest.raises(scara_sym.InputError, match=r"argument 'q' is not finite at element 0"):
@@ -561,8 +561,8 @@ def test_a_robot_and_its_native_calls_are_freed(native):
     q = np.array([0.3, -0.7, 0.12, 1.1])
     other.inverse_dynamics(q, q, q)
     other.ik(other.fk(q))
-    assert other._fast["inverse_dynamics"].native is not None
-    refs = [weakref.ref(other), weakref.ref(other._fast["inverse_dynamics"]),
+    assert other.calls["inverse_dynamics"].native is not None
+    refs = [weakref.ref(other), weakref.ref(other.calls["inverse_dynamics"]),
             weakref.ref(other.closed_form_ik._pose_ik)]
     del other
     gc.collect()

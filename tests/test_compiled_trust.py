@@ -42,7 +42,7 @@ _LATER_RUN = textwrap.dedent("""
         warnings.simplefilter("always")
         robot = scara_sym.load(backend="compiled")
         M = robot.mass_matrix(np.array(%r))
-        engine = robot._fast["mass_matrix"].engine
+        engine = robot.calls["mass_matrix"].engine
     print(json.dumps({"M": M.tolist(), "engine": engine,
                       "warnings": [[w.category.__name__, str(w.message)] for w in caught]}))
 """ % (Q,))
@@ -64,7 +64,7 @@ _FIRST_RUN = textwrap.dedent("""
     M_heavy = heavy.mass_matrix(np.array(%r))
     (foreign,) = libraries() - {own}
     print(json.dumps({"own": own, "foreign": foreign, "M": M.tolist(), "M_heavy": M_heavy.tolist(),
-                      "engines": [r._fast["mass_matrix"].engine for r in (robot, heavy)]}))
+                      "engines": [r.calls["mass_matrix"].engine for r in (robot, heavy)]}))
 """ % (Q, HEAVIER, Q))
 
 

@@ -65,7 +65,7 @@ def test_wrong_number_of_arguments(scara):
     with pytest.raises(TypeError):
         scara.inverse_dynamics([0] * 4, [0] * 4)
     with pytest.raises(scara_sym.InputError, match="expected 3 arguments"):
-        scara._fast["inverse_dynamics"]([0] * 4)
+        scara.calls["inverse_dynamics"]([0] * 4)
 
 
 def test_errors_share_one_base_class():
