@@ -8,8 +8,11 @@ way round. (`scara_sym.derive.robot_file`, its former home, re-exports the publi
 
 Conventions (see docs/conventions.md): SI units; D-H rows in the file's convention (``modified``:
 the row of joint i carries alpha_{i-1}, a_{i-1}, d_i, theta_i; ``standard``: alpha_i, a_i, d_i,
-theta_i); revolute theta_i = q_i + offset_i, prismatic d_i = q_i + offset_i; inertia about the
-centre of mass in the link frame, ordered [Ixx, Iyy, Izz, Ixy, Iyz, Ixz].
+theta_i); revolute theta_i = q_i + offset_i, prismatic d_i = q_i + offset_i; or general joint
+frames (``frames``, URDF's meaning: per joint ``origin = { xyz, rpy }``, the joint frame in its
+parent link's frame, and a unit ``axis``; T_{i-1,i} = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll) Motion(axis,
+q + offset)); inertia about the centre of mass in the link frame, ordered [Ixx, Iyy, Izz, Ixy, Iyz,
+Ixz] (given in axes rotated by ``inertia_rpy`` when the file says so).
 """
 from __future__ import annotations
 
@@ -64,6 +67,26 @@ class Motor:
         return self.max_speed / abs(self.G)
 
 
+@dataclass(frozen=True)
+class Frame:
+    """A general joint frame (URDF's meaning): the joint frame in its parent link's frame is
+    Trans(xyz) Rz(rpy[2]) Ry(rpy[1]) Rx(rpy[0]); the joint turns about (or slides along) the unit
+    `axis`, given in that joint frame; the link it moves has the joint frame (after the motion) as its frame."""
+
+    xyz: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+
+
+def rpy_matrix(rpy) -> np.ndarray:
+    """The 3x3 rotation of URDF's fixed-axis roll, pitch, yaw: Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = (float(v) for v in rpy)
+    cr, sr, cp, sp_, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
+                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
+                     [-sp_, cp * sr, cp * cr]])
+
+
 #: the one vocabulary of per-joint units, by joint type (every label the toolkit prints comes from here:
 #: Joint.unit(kind), RobotSpec.units(kind))
 UNIT_KINDS = ("position", "velocity", "acceleration", "jerk", "effort", "stiffness", "damping")
@@ -75,7 +98,8 @@ JOINT_UNITS = {
 
 @dataclass(frozen=True)
 class Joint:
-    """One joint and the link it moves, with that link's inertial parameters in its D-H frame."""
+    """One joint and the link it moves, with that link's inertial parameters in its frame (the D-H
+    frame, or the joint frame of a general `frame`; alpha, a, d, theta are 0 for a general joint)."""
 
     name: str
     type: str  # "revolute" or "prismatic"
@@ -89,6 +113,7 @@ class Joint:
     com: tuple[float, float, float]
     inertia: tuple[float, float, float, float, float, float]
     motor: Motor = field(default_factory=Motor)
+    frame: Frame | None = None  # a general joint frame (convention "frames"); None for a D-H row
 
     @property
     def letter(self) -> str:
@@ -113,7 +138,7 @@ class RobotSpec:
     """A validated serial robot. Immutable: derive variants with `dataclasses.replace`."""
 
     name: str
-    convention: str  # "modified" or "standard"
+    convention: str  # "modified" or "standard" (D-H rows), or "frames" (general joint frames)
     joints: tuple[Joint, ...]
     gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
     base: tuple[tuple[float, ...], ...] = IDENTITY4
@@ -129,6 +154,11 @@ class RobotSpec:
     @property
     def joint_types(self) -> str:
         return "".join(j.letter for j in self.joints)
+
+    @property
+    def convention_text(self) -> str:
+        """"modified D-H", "standard D-H" or "general joint frames", for messages and headings."""
+        return "general joint frames" if self.convention == "frames" else f"{self.convention} D-H"
 
     def units(self, kind: str) -> tuple[str, ...]:
         """Each joint's unit of `kind` (UNIT_KINDS), e.g. units("effort") -> ("N m", "N m", "N", "N m")."""
@@ -364,10 +394,15 @@ def check_inertia(rd: "_Reader", where: str, inertia: tuple[float, ...]) -> None
 # reading and validation
 
 _TOP_KEYS = {"name", "description", "convention", "gravity", "base", "tool", "joint"}
-_JOINT_KEYS = {"name", "type", "alpha", "a", "d", "theta", "offset", "qlim", "mass", "com", "inertia", "motor"}
+_JOINT_KEYS = {"name", "type", "alpha", "a", "d", "theta", "offset", "qlim", "mass", "com", "inertia", "motor",
+               "origin", "axis", "inertia_rpy"}
+_DH_FIELDS = ("alpha", "a", "d", "theta")
+_FRAME_FIELDS = ("origin", "axis")
+#: how far from 1 the length of a general joint's axis may be
+AXIS_TOL = 1e-9
 _MOTOR_KEYS = {"Jm", "G", "B", "Tc", "peak_torque", "max_speed", "note"}
-_JOINT_REQUIRED = {"type": "'revolute' or 'prismatic'", "alpha": "a number", "a": "a number",
-                   "qlim": "a list of 2 numbers [lower, upper]", "mass": "a number > 0",
+_DH_REQUIRED = {"alpha": "a number", "a": "a number"}
+_JOINT_REQUIRED = {"type": "'revolute' or 'prismatic'", "qlim": "a list of 2 numbers [lower, upper]", "mass": "a number > 0",
                    "com": "a list of 3 numbers", "inertia": "a list of 6 numbers [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]"}
 #: level -> (key -> where it belongs instead), for keys written at the wrong level
 _ELSEWHERE = {
@@ -377,6 +412,7 @@ _ELSEWHERE = {
                     "it above the first [[joint]]" for k in _TOP_KEYS - _JOINT_KEYS - {"joint"}},
               **{k: "a motor field: write it in the joint's motor table, motor = { ... }" for k in _MOTOR_KEYS}},
     "motor": {k: "a joint field, not a motor field" for k in _JOINT_KEYS - _MOTOR_KEYS},
+    "origin": {k: "a joint field, not a field of origin = { xyz, rpy }" for k in _JOINT_KEYS},
 }
 
 
@@ -532,6 +568,74 @@ def _toml_error(source: str, text: str, e: Exception) -> RobotFileError:
     return RobotFileError(f"{source}: not a valid TOML file: {hint} (TOML says: {msg})")
 
 
+def rotated_inertia(inertia, rpy) -> tuple[float, ...]:
+    """[Ixx, Iyy, Izz, Ixy, Iyz, Ixz] of a tensor given in axes rotated by rpy (URDF's inertial origin),
+    expressed in the link frame: R I R^T with R = rpy_matrix(rpy)."""
+    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (float(x) for x in inertia)
+    R = rpy_matrix(rpy)
+    T = R @ np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]) @ R.T
+    return (float(T[0, 0]), float(T[1, 1]), float(T[2, 2]), float(T[0, 1]), float(T[1, 2]), float(T[0, 2]))
+
+
+_MIXING = ("a robot file uses one form for all its joints, because a D-H row is placed by the frames the D-H "
+           "rules give the joints before it (z on the joint axis, x on the common normal), which a general joint "
+           "frame does not provide; write every joint as origin = { xyz, rpy } + axis (`scara-sym export-urdf` "
+           "then `scara-sym import-urdf` converts a D-H file), or every joint as a D-H row")
+
+
+def _form(rd: "_Reader", jts: list, given: str) -> str:
+    """The file's convention: "modified" or "standard" (D-H rows) or "frames" (origin + axis), from the
+    `convention` key (`given`, "" when absent) and the joints' fields; one form for all joints."""
+    kinds = []
+    for i, jt in enumerate(jts):
+        dh = [k for k in _DH_FIELDS if k in jt]
+        fr = [k for k in _FRAME_FIELDS if k in jt]
+        name = jt.get("name", f"q{i + 1}")
+        if dh and fr:
+            raise rd.fail(f"joint {i + 1} ({name})", f"gives D-H fields ({', '.join(dh)}) and general-frame fields "
+                                                    f"({', '.join(fr)}): " + _MIXING)
+        kinds.append((i, name, "frames" if fr else "D-H", (fr or dh)))
+    general = [k for k in kinds if k[2] == "frames"]
+    if general and len(general) < len(kinds):
+        g, h = general[0], next(k for k in kinds if k[2] == "D-H")
+        raise rd.fail(f"joint {g[0] + 1} ({g[1]})", f"is a general joint frame ({', '.join(g[3])}) but joint "
+                                                   f"{h[0] + 1} ({h[1]}) a D-H row{' (' + ', '.join(h[3]) + ')' if h[3] else ''}: "
+                                                   + _MIXING)
+    if general:
+        if given not in ("", "frames"):
+            raise rd.fail("convention", f"{given!r} names a D-H convention, but the joints are general frames "
+                                        f"(origin, axis): write convention = \"frames\" or leave it out")
+        return "frames"
+    if given == "frames":
+        raise rd.fail("convention", "'frames' means general joint frames, but no joint gives origin or axis: give each "
+                                    "joint origin = { xyz = [...], rpy = [...] } and axis = [...], or use a D-H convention")
+    return given or "modified"
+
+
+def _frame(rd: "_Reader", jt: dict, where: str) -> "Frame":
+    """A general joint's origin = { xyz, rpy } (default zeros) and its unit axis (required)."""
+    origin = jt.get("origin", {})
+    if not isinstance(origin, dict):
+        raise rd.fail(f"{where}.origin", f"expected a table origin = {{ xyz = [x, y, z], rpy = [roll, pitch, yaw] }}, "
+                                         f"got {type(origin).__name__} {origin!r}")
+    rd.keys(origin, {"xyz", "rpy"}, f"{where}.origin", "origin")
+    xyz = rd.vector(origin, "xyz", f"{where}.origin", 3, default=(0.0, 0.0, 0.0))
+    for k, x in enumerate(xyz):
+        rd.check(f"{where}.origin.xyz[{k}]", _length, x, list(xyz))
+    rpy = rd.vector(origin, "rpy", f"{where}.origin", 3, default=(0.0, 0.0, 0.0))
+    for k, x in enumerate(rpy):
+        rd.angle(f"{where}.origin.rpy[{k}]", x)
+    if "axis" not in jt:
+        raise rd.fail(where, "missing field 'axis' (a unit vector [x, y, z] in the joint frame)")
+    axis = rd.vector(jt, "axis", where, 3)
+    norm = math.sqrt(sum(x * x for x in axis))
+    if abs(norm - 1.0) > AXIS_TOL:
+        hint = f"; normalised it is [{', '.join(f'{x / norm:.17g}' for x in axis)}]" if norm > 0 else ""
+        raise rd.fail(f"{where}.axis", f"must be a unit vector (length 1 within {AXIS_TOL:g}), got {list(axis)} of "
+                                       f"length {norm:.10g}{hint}")
+    return Frame(xyz=xyz, rpy=rpy, axis=axis)  # type: ignore[arg-type]
+
+
 def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     """Read and validate a robot file's text. Raises RobotFileError on any problem.
 
@@ -560,7 +664,7 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     if not name.isidentifier() or keyword.iskeyword(name):
         raise rd.fail("name", f"{name!r} must be a Python identifier (letters, digits, underscore) and not a keyword: "
                                  f"it names the generated module")
-    convention = rd.string(doc, "convention", "top level", default="modified", choices=("modified", "standard"))
+    given = rd.string(doc, "convention", "top level", default="", choices=("modified", "standard", "frames"))
     gravity = rd.vector(doc, "gravity", "top level", 3, default=(0.0, 0.0, -9.81))
     for k, g in enumerate(gravity):
         rd.check(f"top level.gravity[{k}]", _gravity, g, list(gravity))
@@ -576,6 +680,7 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
                                    f"joints: {_USE_ARRAY}")
     if not isinstance(jts, list) or not jts or not all(isinstance(j, dict) for j in jts):
         raise rd.fail("top level", "expected one or more [[joint]] tables")
+    convention = _form(rd, jts, given)
     joints = []
     seen: dict[str, int] = {}  # joint name -> its number
     for i, jt in enumerate(jts):
@@ -586,20 +691,27 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
             raise rd.fail(f"{where}.name", f"joint names must be unique: {jname!r} is also the name of joint {seen[jname]}")
         seen[jname] = i + 1
         rd.keys(jt, _JOINT_KEYS, where, "joint")
-        for key, expected in _JOINT_REQUIRED.items():
+        required = _JOINT_REQUIRED if convention == "frames" else {**dict(list(_JOINT_REQUIRED.items())[:1]), **_DH_REQUIRED,
+                                                                   **_JOINT_REQUIRED}
+        for key, expected in required.items():
             if key not in jt:
                 raise rd.fail(where, f"missing field '{key}' ({expected})")
         jtype = rd.string(jt, "type", where, choices=("revolute", "prismatic"))
         revolute = jtype == "revolute"
         variable = "theta" if revolute else "d"
-        if variable in jt:
+        frame = None
+        if convention == "frames":
+            alpha = a = d = theta = 0.0
+            frame = _frame(rd, jt, where)
+        elif variable in jt:
             raise rd.fail(f"{where}.{variable}", f"for a {jtype} joint '{variable}' is the joint variable "
                                                  f"({variable}_{i + 1} = q_{i + 1} + offset) and must not be given, "
                                                  f"got {variable} = {jt[variable]!r}; put a constant part in 'offset'")
-        alpha = rd.angle(f"{where}.alpha", rd.number(jt, "alpha", where))
-        a = rd.check(f"{where}.a", _length, rd.number(jt, "a", where))
-        d = rd.check(f"{where}.d", _length, rd.number(jt, "d", where, default=0.0)) if revolute else 0.0
-        theta = 0.0 if revolute else rd.angle(f"{where}.theta", rd.number(jt, "theta", where, default=0.0))
+        else:
+            alpha = rd.angle(f"{where}.alpha", rd.number(jt, "alpha", where))
+            a = rd.check(f"{where}.a", _length, rd.number(jt, "a", where))
+            d = rd.check(f"{where}.d", _length, rd.number(jt, "d", where, default=0.0)) if revolute else 0.0
+            theta = 0.0 if revolute else rd.angle(f"{where}.theta", rd.number(jt, "theta", where, default=0.0))
         offset = rd.number(jt, "offset", where, default=0.0)
         offset = rd.angle(f"{where}.offset", offset) if revolute else rd.check(f"{where}.offset", _length, offset)
         qlim = rd.vector(jt, "qlim", where, 2)
@@ -618,6 +730,10 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
         for k, (x, pname) in enumerate(zip(inertia, ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"))):
             rd.check(f"{where}.inertia[{k}]", PARAM_RULES[pname][1], x, list(inertia))
         check_inertia(rd, f"{where}.inertia", inertia)
+        if "inertia_rpy" in jt:  # the tensor is given in axes rotated by rpy from the link frame
+            rpy = tuple(rd.angle(f"{where}.inertia_rpy[{k}]", x)
+                        for k, x in enumerate(rd.vector(jt, "inertia_rpy", where, 3)))
+            inertia = rotated_inertia(inertia, rpy)
         motor = Motor()
         if "motor" in jt:
             mt = jt["motor"]
@@ -649,7 +765,7 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
             motor = Motor(Jm=Jm, G=G, B=B, Tc=(Tc[0], Tc[1]), peak_torque=peak, max_speed=vmax)
         joints.append(Joint(name=jname, type=jtype, alpha=alpha, a=a, d=d, theta=theta, offset=offset,
                             qlim=(qlim[0], qlim[1]), mass=mass, com=(com[0], com[1], com[2]),
-                            inertia=inertia, motor=motor))  # type: ignore[arg-type]
+                            inertia=inertia, motor=motor, frame=frame))  # type: ignore[arg-type]
     spec = RobotSpec(name=name, convention=convention, joints=tuple(joints), gravity=gravity,  # type: ignore[arg-type]
                      base=base, tool=tool, description=description, source=source,
                      text_sha256=hashlib.sha256(raw).hexdigest())
