@@ -287,7 +287,7 @@ def _header(entries, name, spec, banner, avoid_stack) -> str:
     kept = "kept in the work vector w" if avoid_stack else "locals of each function (registers or stack)"
     out = [banner]
     out.append(f"""/* Embedded C interface of robot {name!r}: {spec.n} joints ({spec.joint_types}),
-   {spec.convention} D-H.
+   {spec.convention_text}.
 
    Build: compile {name}_embedded.c with any C99 compiler and link the math library, e.g.
        cc -std=c99 -O2 -c {name}_embedded.c

@@ -103,23 +103,10 @@ def _shape_text(shape: tuple) -> str:
     return "scalar" if not shape else " x ".join(str(k) for k in shape)
 
 
-def equations_markdown(d, command: str) -> str:
-    spec, sym, dyn, kin = d.spec, d.sym, d.dyn, d.kin
-    names = latex_names(d)
-    tex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
-    zero = {s: sp.Integer(0) for s, v in zip(sym.params, spec.params()) if v == 0}
-    groups = dyn.groups.substitution()
-    gzero = {k: sp.Integer(0) for k, e in groups.items() if sp.expand(e.xreplace(zero)) == 0}
-    special = lambda e: sp.expand(e.xreplace(zero).xreplace(gzero))  # noqa: E731
-    L = [f"<!-- GENERATED FILE - DO NOT EDIT. Made by scara-sym from {safe_name(spec.source)} "
-         f"(sha256 {spec.text_sha256[:16]}...). Regenerate with: {safe_command(command)} -->",
-         f"# Closed forms of `{spec.name}` ({spec.joint_types}, {spec.convention} D-H)", "",
-         markdown_text(spec.description), "",
-         "Every formula below is what the generated Functions compute; the derivation writes this file. "
-         "Conventions: SI units, joint variables $q_i$; revolute $\\theta_i = q_i + \\text{offset}_i$, "
-         "prismatic $d_i = q_i + \\text{offset}_i$; inertia about the centre of mass in the link frame.", ""]
-    L += functions_section(d)
-
+def dh_table(d, names) -> list[str]:
+    """The D-H table and the lengths kept as symbols."""
+    spec, sym = d.spec, d.sym
+    L = []
     L += ["## D-H table", ""]
     if spec.convention == "modified":
         L += ["| joint | $\\alpha_{i-1}$ | $a_{i-1}$ | $d_i$ | $\\theta_i$ | type | limits |", "|---|---|---|---|---|---|---|"]
@@ -133,6 +120,49 @@ def equations_markdown(d, command: str) -> str:
         L.append(f"| {i + 1} ({markdown_text(j.name)}) | {j.alpha:g} | {j.a:g} | {dv} | {tv} | {j.type} | [{j.qlim[0]:g}, {j.qlim[1]:g}] |")
     L += ["", "Lengths kept as symbols: " + ", ".join(f"${names[s]} = {v:g}$ m" for s, v in
                                                      sorted(sym.consts.items(), key=lambda kv: kv[0].name)) + ".", ""]
+    return L
+
+
+def frames_table(d, names) -> list[str]:
+    """The general joint frames (origin xyz, rpy, axis) and the lengths kept as symbols."""
+    spec, sym = d.spec, d.sym
+
+    def vec(v):
+        return "[" + ", ".join(f"{x:g}" for x in v) + "]"
+
+    L = ["## Joint frames", "", "Joint i's frame in link i-1's frame: $T_x(x) T_y(y) T_z(z) R_z(\\text{yaw}) R_y(\\text{pitch}) "
+         "R_x(\\text{roll})$, then the motion about (revolute) or along (prismatic) the axis by $q_i$ + offset "
+         "(URDF's joint origin and axis).", "",
+         "| joint | origin xyz | origin rpy | axis | offset | type | limits |", "|---|---|---|---|---|---|---|"]
+    for i, j in enumerate(spec.joints):
+        f = j.frame
+        L.append(f"| {i + 1} ({markdown_text(j.name)}) | {vec(f.xyz)} | {vec(f.rpy)} | {vec(f.axis)} | {j.offset:g} | "
+                 f"{j.type} | [{j.qlim[0]:g}, {j.qlim[1]:g}] |")
+    lengths = ", ".join(f"${names[s]} = {v:g}$ m" for s, v in sorted(sym.consts.items(), key=lambda kv: kv[0].name))
+    return L + ["", ("Lengths kept as symbols: " + lengths + ".") if lengths else "No length symbols.", ""]
+
+
+def equations_markdown(d, command: str) -> str:
+    spec, sym, dyn, kin = d.spec, d.sym, d.dyn, d.kin
+    names = latex_names(d)
+    tex = lambda e: sp.latex(e, symbol_names=names)  # noqa: E731
+    zero = {s: sp.Integer(0) for s, v in zip(sym.params, spec.params()) if v == 0}
+    groups = dyn.groups.substitution()
+    gzero = {k: sp.Integer(0) for k, e in groups.items() if sp.expand(e.xreplace(zero)) == 0}
+    special = lambda e: sp.expand(e.xreplace(zero).xreplace(gzero))  # noqa: E731
+    L = [f"<!-- GENERATED FILE - DO NOT EDIT. Made by scara-sym from {safe_name(spec.source)} "
+         f"(sha256 {spec.text_sha256[:16]}...). Regenerate with: {safe_command(command)} -->",
+         f"# Closed forms of `{spec.name}` ({spec.joint_types}, {spec.convention_text})", "",
+         markdown_text(spec.description), "",
+         "Every formula below is what the generated Functions compute; the derivation writes this file. "
+         "Conventions: SI units, joint variables $q_i$; revolute $\\theta_i = q_i + \\text{offset}_i$, "
+         "prismatic $d_i = q_i + \\text{offset}_i$; inertia about the centre of mass in the link frame.", ""]
+    L += functions_section(d)
+
+    if spec.convention == "frames":
+        L += frames_table(d, names)
+    else:
+        L += dh_table(d, names)
 
     L += ["## Link transforms", ""]
     for i, steps in enumerate(kin.steps):
@@ -140,7 +170,7 @@ def equations_markdown(d, command: str) -> str:
         for kind, val in steps:
             T = T * ELEMENTARY[kind](val)
         T = T.applyfunc(tidy)
-        rel = "".join({"Rx": r"R_x", "Rz": r"R_z", "Tx": r"T_x", "Tz": r"T_z"}[k] + f"({tex(v)})" for k, v in steps)
+        rel = "".join({"Rx": r"R_x", "Ry": r"R_y", "Rz": r"R_z", "Tx": r"T_x", "Ty": r"T_y", "Tz": r"T_z"}[k] + f"({tex(v)})" for k, v in steps)
         L += [f"$$T_{{{i}{i + 1}}} = {rel} = {tex(T)}$$", ""]
     L += _heading("fk") + [f"$$T = \\text{{base}}\\,T_{{01}}\\cdots T_{{{spec.n - 1}{spec.n}}}\\,\\text{{tool}} = "
           f"{tex(kin.tool_pose)}$$", ""]

@@ -100,7 +100,8 @@ def derive_scara_ik(kin: Kinematics) -> ScaraIK | None:
     axes = []
     for j in range(spec.n):
         F = frames[kin.axis_frame[j]]
-        z = [_flat(F[k, 2], variables) for k in range(3)]
+        zj = kin.axis_in(F, j)
+        z = [_flat(zj[k], variables) for k in range(3)]
         if z[0] != 0 or z[1] != 0 or z[2] not in (1, -1):
             return None
         axes.append((int(z[2]), F[:3, 3]))

@@ -1,13 +1,15 @@
 """Kinematics in closed form (sympy): link frames, tool pose, geometric Jacobian, link Jacobians.
 
 Stage 1 of the derivation. Lengths a, d that are non-zero in the robot file stay symbols
-(a1, d1, ...) so the closed forms read like a textbook; their numbers are attached to the
-symbols (`Symbols.consts`) and substituted only when code is written. Twists and constant
-angles that are multiples of pi/2 are exact; other angles are floats.
+(a1, d1, ...; x1, y1, z1, ... for the origins of general joint frames) so the closed forms read
+like a textbook; their numbers are attached to the symbols (`Symbols.consts`) and substituted
+only when code is written. Twists, rpy angles and constant angles that are multiples of pi/2
+are exact, and so are coordinate axes ([0, 0, 1], [-1, 0, 0]); other angles and axes are floats.
 """
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -19,14 +21,19 @@ from scara_sym.spec import GLOBAL_PARAMS, LINK_PARAMS, RobotSpec
 def exact(x: float) -> sp.Expr:
     """A float as an exact sympy number when one is the same double (0.5 -> 1/2, 0.8660254037844386
     -> sqrt(3)/2, the entries of a base rotated by 30 deg), else a Float. Exact entries let the
-    trigonometric identities cancel exactly instead of leaving round-off terms."""
+    trigonometric identities cancel exactly instead of leaving round-off terms. The candidates are
+    p/r, p/r sqrt(2) and p/r sqrt(3) with r <= 1000 (Fraction.limit_denominator: microseconds, where
+    sympy.nsimplify took 0.24 s for a float with no such form); one is taken only when it is the same double."""
     if x == 0:
         return sp.Integer(0)
     if x == int(x) and abs(x) < 1e6:
         return sp.Integer(int(x))
-    for cand in (sp.nsimplify(x, rational=True, tolerance=1e-15),
-                 sp.nsimplify(x, [sp.sqrt(2), sp.sqrt(3)], tolerance=1e-15)):
-        if float(cand) == x and sp.count_ops(cand) <= 4 and all(abs(r.q) <= 1000 for r in cand.atoms(sp.Rational)):
+    for root in (1, 2, 3):
+        r = Fraction(x / math.sqrt(root)).limit_denominator(1000)
+        if r.numerator == 0 or abs(r.numerator) > 10 ** 6:
+            continue
+        cand = sp.Rational(r.numerator, r.denominator) * sp.sqrt(root)
+        if float(cand) == x:
             return cand
     return sp.Float(x, 17)
 
@@ -82,6 +89,17 @@ def rot_z(t) -> sp.Matrix:
     return sp.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
+def rot_y(t) -> sp.Matrix:
+    """Ry(t): the 4x4 homogeneous rotation by angle t about y."""
+    c, s = sp.cos(t), sp.sin(t)
+    return sp.Matrix([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]])
+
+
+def trans_y(b) -> sp.Matrix:
+    """Ty(b): the 4x4 homogeneous translation by b along y."""
+    return sp.Matrix([[1, 0, 0, 0], [0, 1, 0, b], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+
 def trans_x(a) -> sp.Matrix:
     """Tx(a): the 4x4 homogeneous translation by a along x."""
     return sp.Matrix([[1, 0, 0, a], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
@@ -92,8 +110,9 @@ def trans_z(d) -> sp.Matrix:
     return sp.Matrix([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, d], [0, 0, 0, 1]])
 
 
-#: the elementary factors of a D-H step by their kind in `Kinematics.steps`
-ELEMENTARY = {"Rx": rot_x, "Rz": rot_z, "Tx": trans_x, "Tz": trans_z}
+#: the elementary factors of a link step (D-H or general frame) by their kind in `Kinematics.steps`
+ELEMENTARY = {"Rx": rot_x, "Ry": rot_y, "Rz": rot_z, "Tx": trans_x, "Ty": trans_y, "Tz": trans_z}
+E_Z = (0, 0, 1)
 
 
 def _numeric_transform(rows) -> sp.Matrix:
@@ -107,7 +126,9 @@ class Kinematics:
     steps[i]: the elementary factors of T_{i,i+1} (0-based joint i) as (kind, value) pairs,
     frames[i]: T_0i for i = 0..n (frame 0 = the base frame, identity), in base-frame-0
     coordinates (the base transform is applied separately: T_world = base * T_0i),
-    axis_frame[j]: the frame whose z axis is joint j's axis (modified: j+1, standard: j),
+    axis_frame[j]: the frame that holds joint j's axis (modified: j+1, standard: j, general frames: j+1),
+    axes[j]: that axis's direction in frame axis_frame[j] (z = (0, 0, 1) for D-H; the axis passes through
+    the frame's origin),
     tool_pose: base * T_0n * tool, jacobian: 6 x n geometric Jacobian [v; omega] in the world
     frame for the tool point.
     """
@@ -117,6 +138,7 @@ class Kinematics:
     steps: list[list[tuple[str, sp.Expr]]]
     frames: list[sp.Matrix]
     axis_frame: list[int]
+    axes: list[tuple]
     base: sp.Matrix
     tool: sp.Matrix
     tool_pose: sp.Matrix
@@ -124,6 +146,12 @@ class Kinematics:
 
     def world_frames(self) -> list[sp.Matrix]:
         return [(self.base * T).applyfunc(tidy) for T in self.frames]
+
+    def axis_in(self, F: sp.Matrix, j: int) -> sp.Matrix:
+        """The direction of joint j's axis (0-based) where F is the pose of its axis frame: F's
+        rotation times axes[j] (its z column for a D-H joint)."""
+        u = self.axes[j]
+        return sp.Matrix([sum((F[r, c] * u[c] for c in range(3) if u[c] != 0), sp.Integer(0)) for r in range(3)])
 
     def point_in_frame(self, point: sp.Matrix, src: int, dst: int, direction: bool = False) -> sp.Matrix:
         """Coordinates in frame `dst` of a point (or a direction) given in frame `src`, dst >= src.
@@ -157,7 +185,14 @@ def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
     j's frame. Adds the non-zero lengths to `sym.consts`."""
     n = spec.n
     steps: list[list[tuple[str, sp.Expr]]] = []
+    axes: list[tuple] = []
     for i, j in enumerate(spec.joints):
+        if j.frame is not None:
+            factors, axis = _frame_factors(i, j, sym)
+            steps.append(factors)
+            axes.append(axis)
+            continue
+        axes.append(E_Z)
         if spec.convention == "modified":
             a_sym = sp.Symbol(f"a{i}", real=True)  # a_{i-1} in the 1-based row i
         else:
@@ -189,7 +224,7 @@ def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
         for kind, val in steps[i]:
             T = T * ELEMENTARY[kind](val)
         frames.append(T.applyfunc(tidy))
-    axis_frame = [i + 1 if spec.convention == "modified" else i for i in range(n)]
+    axis_frame = [i if spec.convention == "standard" else i + 1 for i in range(n)]
 
     base = _numeric_transform(spec.base)
     tool = _numeric_transform(spec.tool)
@@ -199,9 +234,11 @@ def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
     Rb = base[:3, :3]
     p_tool = tool_pose[:3, 3]
     J = sp.zeros(6, n)
+    kin = Kinematics(spec=spec, sym=sym, steps=steps, frames=frames, axis_frame=axis_frame, axes=axes,
+                     base=base, tool=tool, tool_pose=tool_pose, jacobian=sp.zeros(6, n))
     for jj, joint in enumerate(spec.joints):
         F = frames[axis_frame[jj]]
-        z = Rb * F[:3, 2]
+        z = Rb * kin.axis_in(F, jj)
         o = base[:3, 3] + Rb * F[:3, 3]
         if joint.type == "revolute":
             v = z.cross(p_tool - o)
@@ -209,9 +246,42 @@ def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:
             J[3:, jj] = z
         else:
             J[:3, jj] = z
-    J = J.applyfunc(tidy)
-    return Kinematics(spec=spec, sym=sym, steps=steps, frames=frames, axis_frame=axis_frame,
-                      base=base, tool=tool, tool_pose=tool_pose, jacobian=J)
+    kin.jacobian = J.applyfunc(tidy)
+    return kin
+
+
+def _frame_factors(i: int, j, sym: Symbols) -> tuple[list[tuple[str, sp.Expr]], tuple]:
+    """The elementary factors of a general joint frame's step (0-based joint i) and its axis:
+    Tx(x) Ty(y) Tz(z) Rz(yaw) Ry(pitch) Rx(roll), then the motion: about/along a coordinate axis
+    R_k(+-q) / T_k(+-q); about/along another unit axis u = Rz(phi) Ry(theta) z, Rz(phi) Ry(theta)
+    [Rz(q) or Tz(q)] Ry(-theta) Rz(-phi). Non-zero origin entries become length symbols x1, y1, z1, ..."""
+    f = j.frame
+    factors: list[tuple[str, sp.Expr]] = []
+    for k, ax in enumerate("xyz"):
+        if f.xyz[k] != 0:
+            s = sp.Symbol(f"{ax}{i + 1}", real=True)
+            sym.consts[s] = f.xyz[k]
+            factors.append((f"T{ax}", s))
+    factors += [("Rz", exact_angle(f.rpy[2])), ("Ry", exact_angle(f.rpy[1])), ("Rx", exact_angle(f.rpy[0]))]
+    if j.type == "revolute":
+        motion, kind = sym.q[i] + exact_angle(j.offset), "R"
+    else:
+        motion, kind = sym.q[i] + (exact(j.offset) if j.offset else 0), "T"
+    norm = math.sqrt(sum(x * x for x in f.axis))
+    u = [x / norm for x in f.axis]
+    axis_k = [k for k in range(3) if f.axis[k] != 0]
+    if len(axis_k) == 1:  # a coordinate axis: exact
+        k = axis_k[0]
+        sign = 1 if u[k] > 0 else -1
+        factors.append((kind + "xyz"[k], sign * motion))
+        axis = tuple(sp.Integer(sign if c == k else 0) for c in range(3))
+    else:
+        theta = exact_angle(math.acos(max(-1.0, min(1.0, u[2]))))
+        phi = exact_angle(math.atan2(u[1], u[0]))
+        factors += [("Rz", phi), ("Ry", theta), (kind + "z", motion), ("Ry", -theta), ("Rz", -phi)]
+        d = rot_z(phi) * rot_y(theta) * sp.Matrix([0, 0, 1, 0])
+        axis = tuple(d[:3])
+    return [(k, v) for k, v in factors if v != 0], axis
 
 
 def link_jacobians(kin: Kinematics, i: int) -> tuple[sp.Matrix, sp.Matrix]:
@@ -226,7 +296,7 @@ def link_jacobians(kin: Kinematics, i: int) -> tuple[sp.Matrix, sp.Matrix]:
     Jv, Jw = sp.zeros(3, n), sp.zeros(3, n)
     for j in range(i + 1):
         src = kin.axis_frame[j]
-        z = kin.point_in_frame(sp.Matrix([0, 0, 1]), src, i + 1, direction=True)
+        z = kin.point_in_frame(sp.Matrix(kin.axes[j]), src, i + 1, direction=True)
         if kin.spec.joints[j].type == "revolute":
             o = kin.point_in_frame(sp.Matrix([0, 0, 0]), src, i + 1)
             Jv[:, j] = z.cross(r - o)

@@ -125,7 +125,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     t0 = time.perf_counter()
     if robot_text is None:
         robot_text = Path(spec.source).read_bytes()
-    progress(f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention} D-H")
+    progress(f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention_text}")
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
     progress("link frames, tool pose and geometric Jacobian")

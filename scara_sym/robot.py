@@ -139,7 +139,7 @@ class Robot:
 
     def __repr__(self):
         extra = f", {self.label}" if self.label else ""
-        return f"<Robot {self.name!r}: {self.n} joint{'s' if self.n != 1 else ''} {self.joint_types}, {self.spec.convention} D-H{extra}>"
+        return f"<Robot {self.name!r}: {self.n} joint{'s' if self.n != 1 else ''} {self.joint_types}, {self.spec.convention_text}{extra}>"
 
     @property
     def backend(self) -> str:
@@ -443,28 +443,31 @@ def toolkit_fingerprint() -> str:
     h.update("\n".join([f"scara-sym {VERSION}", *versions, sys.version.split()[0]]).encode())
     here = Path(__file__).resolve().parent
     sources = [*sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")),
-               *(here / f for f in ("spec.py", "errors.py", "version.py"))]
+               *(here / f for f in ("spec.py", "errors.py", "version.py", "spec_frames.py")),
+               *sorted((here / "urdf").glob("*.py"))]
     for f in sources:
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()
 
 
-def _derive_cached(path: Path, progress) -> Path:
+def _derive_cached(path: Path, progress, raw: bytes | None = None, source: str | None = None) -> Path:
     """A robot file's generated folder in the user cache, derived on first use, keyed by the file's
     content and the toolkit's fingerprint (a derivation by another version of the derivation code,
-    sympy or casadi is not reused)."""
+    sympy or casadi is not reused). `raw`, `source`: the robot file's bytes and name when they are not
+    `path`'s (an imported URDF; the folder's robot.toml is then the file to re-derive)."""
     from .derive.pipeline import derive, write_generated
     from .derive.python_writer import regenerate_command
 
-    raw = path.read_bytes()
-    spec = parse_robot(raw, source=str(path))
+    raw = path.read_bytes() if raw is None else raw
+    spec = parse_robot(raw, source=source or str(path))
     key = hashlib.sha256(hashlib.sha256(raw).digest() + toolkit_fingerprint().encode()).hexdigest()
     root = Path(os.environ.get("SCARA_SYM_CACHE", Path.home() / ".cache" / "scara_sym"))
     folder = root / f"{spec.name}-{key[:16]}"
     if not (folder / "manifest.json").is_file():
         d = derive(spec, raw, progress=progress)
+        command = regenerate_command(path if source is None else folder / "robot.toml", folder)
         try:
-            write_generated(d, folder, command=regenerate_command(path, folder), progress=progress)
+            write_generated(d, folder, command=command, progress=progress)
         except OSError:
             if not (folder / "manifest.json").is_file():  # another process may have won the race
                 raise
@@ -477,11 +480,15 @@ def shipped_robots() -> dict[str, Path]:
     return {f.stem: f for f in sorted(folder.glob("*.toml"))}
 
 
-def load(source: str | os.PathLike | None = None, progress=None, backend: str | None = None) -> Robot:
+def load(source: str | os.PathLike | None = None, progress=None, backend: str | None = None, *,
+         base: str | None = None, tip: str | None = None, motors: dict | None = None) -> Robot:
     """Open a robot.
 
     load()                  the tutorial's SCARA from the committed generated/ code (no sympy import)
     load("robot.toml")      a robot file: derived on first use, cached by content hash
+    load("arm.urdf", base="base_link", tip="tool0")   a URDF's chain from base to tip (defaults: the root
+                            and the single leaf), imported (scara_sym.urdf.import_urdf, which `motors` is
+                            passed to), then derived and cached like a robot file
     load("generated/dir")   a folder written by `scara-sym derive`
     load("puma560")         a robot file shipped with the package, by name (`shipped_robots()`); a file
                             or folder of that name in the working directory comes first
@@ -493,7 +500,19 @@ def load(source: str | os.PathLike | None = None, progress=None, backend: str | 
     else:
         path = Path(source)
         shipped = shipped_robots()
-        if path.is_dir():
+        if (base, tip, motors) != (None, None, None) and not (path.is_file() and path.suffix.lower() == ".urdf"):
+            raise InputError(f"load: base, tip and motors are for a URDF file (*.urdf), not {str(source)!r}")
+        if path.is_file() and path.suffix.lower() == ".urdf":
+            from .urdf import import_urdf
+
+            if progress is None:
+                def progress(msg):
+                    print(f"  [derive] {msg}", file=sys.stderr, flush=True)
+            imported = import_urdf(path, base=base, tip=tip, motors=motors)
+            for notice in imported.notices:
+                progress(f"import: {notice}")
+            folder = _derive_cached(path, progress, raw=imported.toml.encode(), source=f"{path} (imported)")
+        elif path.is_dir():
             folder = path
         elif path.is_file() or (str(source) in shipped and str(source) != DEFAULT_ROBOT):
             if not path.is_file():
