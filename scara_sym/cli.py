@@ -5,6 +5,10 @@
                                         --force to replace the code of a different robot file)
     scara-sym info [ROBOT]              print a robot's D-H table and parameters
     scara-sym demo [-o DIR]             the tutorial's examples 1, 2, 6; plots into DIR
+    scara-sym import-urdf ARM.urdf [--base LINK] [--tip LINK] -o ROBOT.toml
+                                        a URDF's chain from base to tip as a robot file (general frames)
+    scara-sym export-urdf [ROBOT] -o ARM.urdf
+                                        any robot file (D-H or general frames) as URDF
     scara-sym bench [ARGS...]           the benchmark (scara_sym.bench), ARGS passed through
     scara-sym bench-sim [ARGS...]       the closed-loop simulation benchmark (scara_sym.bench_sim)
     scara-sym bench-opt [ARGS...]       trajectory-optimisation solve times (scara_sym.bench_opt)
@@ -106,6 +110,57 @@ def cmd_info(args) -> int:
     return 0
 
 
+def _write_own(path: Path, text: str, mark: str, force: bool, what: str) -> None:
+    """Write `text` to `path` atomically; an existing file only when scara-sym wrote it (`mark` in its
+    first 400 characters) or with --force."""
+    import os
+
+    from .errors import InputError
+
+    if path.exists() and not force:
+        try:
+            head = path.read_text(encoding="utf-8", errors="replace")[:400]
+        except OSError:
+            head = ""
+        if mark not in head:
+            raise InputError(f"{path}: exists and is not a {what} scara-sym wrote; choose another file (-o) or pass "
+                             f"--force to replace it")
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def cmd_import_urdf(args) -> int:
+    from .urdf import import_urdf
+
+    imported = import_urdf(args.urdf, base=args.base, tip=args.tip)
+    out = Path(args.out)
+    _write_own(out, imported.toml, "# Imported by scara-sym", args.force, "robot file")
+    for notice in imported.notices:
+        print(f"note: {notice}", file=sys.stderr)
+    print(f"{len(imported.joints)} joints ({', '.join(imported.joints)}) from base {imported.base!r} to tip "
+          f"{imported.tip!r} of {args.urdf} -> {out}")
+    print(f"derive it with: scara-sym derive {out}")
+    return 0
+
+
+def cmd_export_urdf(args) -> int:
+    from .robot import default_robot_file
+    from .spec import read_robot
+    from .urdf import export_urdf
+
+    robot_file = Path(args.robot) if args.robot else default_robot_file()
+    spec = read_robot(robot_file)
+    out = Path(args.out)
+    _write_own(out, export_urdf(spec), "Exported by scara-sym", args.force, "URDF file")
+    print(f"{spec.name} ({spec.joint_types}, {spec.convention_text}) from {robot_file} -> {out}")
+    return 0
+
+
 def cmd_demo(args) -> int:
     from . import demo
 
@@ -174,6 +229,29 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(7), the workspace (8); print the figures and write the plots.")
     p.add_argument("-o", "--out", metavar="DIR", default="demo_out", help="folder for the plots (default: ./demo_out)")
     p.set_defaults(func=cmd_demo)
+
+    p = sub.add_parser("import-urdf", help="a URDF's serial chain as a robot file in general joint frames",
+                       description="Read a URDF file (safely: no entity expansion), take its serial chain from the "
+                                   "base link to the tip link, merge fixed links into the moving ones as Pinocchio "
+                                   "does, and write a robot file in general joint frames (origin, axis). Refused "
+                                   "with the element and line: floating, planar and mimic joints on the chain, "
+                                   "closed loops, a moving branch between base and tip, a moving link without mass.")
+    p.add_argument("urdf", metavar="ARM.urdf", help="the URDF file")
+    p.add_argument("--base", metavar="LINK", help="the base link (default: the root)")
+    p.add_argument("--tip", metavar="LINK", help="the tip link (default: the single leaf below the base)")
+    p.add_argument("-o", "--out", metavar="ROBOT.toml", required=True, help="the robot file to write")
+    p.add_argument("--force", action="store_true", help="replace an existing file scara-sym did not write")
+    p.set_defaults(func=cmd_import_urdf)
+
+    p = sub.add_parser("export-urdf", help="a robot file (D-H or general frames) as URDF",
+                       description="Write a robot file as URDF: links world, link0..linkN, tool; joint i's origin and "
+                                   "axis from its D-H row or general frame; inertias, limits, damping and friction; "
+                                   "motors as transmissions (gear ratio, Drake's rotor inertia, scara-sym's exact "
+                                   "motor table) so Pinocchio, MuJoCo, Drake or a ROS viewer can open the robot.")
+    p.add_argument("robot", nargs="?", metavar="ROBOT.toml", help="the robot file (default: the tutorial's SCARA)")
+    p.add_argument("-o", "--out", metavar="ARM.urdf", required=True, help="the URDF file to write")
+    p.add_argument("--force", action="store_true", help="replace an existing file scara-sym did not write")
+    p.set_defaults(func=cmd_export_urdf)
 
     sub.add_parser("bench", add_help=False, help="time the generated Functions (arguments go to the benchmark; "
                                                  "`scara-sym bench --help` for its options)")

@@ -50,6 +50,8 @@ def dh_table(robot: Robot) -> str:
     """The D-H table as the toolbox's SerialLink display() shows it: j, theta, d, a, alpha,
     offset, type, qlim, with the joint variable q_j in its column [m, rad]."""
     spec = robot.spec
+    if spec.convention == "frames":
+        return frames_table(robot)
     modified = spec.convention == "modified"
     if modified:
         kind = "modified D-H (Craig): T_{j-1,j} = Rx(alpha_{j-1}) Tx(a_{j-1}) Rz(theta_j) Tz(d_j)"
@@ -86,6 +88,28 @@ def dh_table(robot: Robot) -> str:
     return "\n".join(lines)
 
 
+def frames_table(robot: Robot) -> str:
+    """The general joint frames (URDF's meaning): j, name, origin xyz, origin rpy, axis, offset, type, qlim."""
+    spec = robot.spec
+    vec = lambda v: "[" + ", ".join(_num(x) for x in v) + "]"  # noqa: E731
+    rows = [[str(k + 1), j.name, vec(j.frame.xyz), vec(j.frame.rpy), vec(j.frame.axis), _num(j.offset),
+             "R (revolute)" if j.type == "revolute" else "P (prismatic)",
+             f"[{_num(j.qlim[0])}, {_num(j.qlim[1])}] {'rad' if j.type == 'revolute' else 'm'}"]
+            for k, j in enumerate(spec.joints)]
+    header = ["j", "name", "origin xyz", "origin rpy", "axis", "offset", "type", "qlim"]
+    lines = [f"{spec.name}: {spec.n} joint{'' if spec.n == 1 else 's'} ({spec.joint_types}), general joint frames: "
+             "T_{j-1,j} = Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll) Motion(axis, q_j + offset_j)"]
+    if spec.description:
+        lines.append(f"  {spec.description}")
+    lines.append(_table(header, rows, align="rlllrrll"))
+    lines.append("  lengths in m, angles in rad; rpy = [roll, pitch, yaw] about the fixed axes x, y, z (URDF's)")
+    if not _is_identity(spec.base):
+        lines.append("  base (world <- frame 0):\n" + _matrix(spec.base))
+    if not _is_identity(spec.tool):
+        lines.append(f"  tool (frame {spec.n} <- tool):\n" + _matrix(spec.tool))
+    return "\n".join(lines)
+
+
 def dynamics_table(robot: Robot) -> str:
     """Per link: mass m [kg], centre of mass r in the link frame [m], inertia about the centre of
     mass [Ixx Iyy Izz Ixy Iyz Ixz] [kg m^2], rotor inertia Jm [kg m^2], gear ratio G, viscous
@@ -101,7 +125,8 @@ def dynamics_table(robot: Robot) -> str:
                      f"[{_num(v('Tc_pos'))}, {_num(v('Tc_neg'))}]"])
     header = ["link", "m", "r", "I = [Ixx Iyy Izz Ixy Iyz Ixz]", "Jm", "G", "B", "Tc [+, -]"]
     g = np.array([p["gx"], p["gy"], p["gz"]])
-    lines = ["Dynamic parameters (each in its link's D-H frame; I about the centre of mass):",
+    lines = [f"Dynamic parameters (each in its link's {'joint' if robot.spec.convention == 'frames' else 'D-H'} frame; "
+             "I about the centre of mass):",
              _table(header, rows, align="rrllrrrl"),
              "  m kg, r m, I kg m^2; motor side: Jm kg m^2, B N m s/rad, Tc N m; "
              "G motor rad per joint rad (per m for a prismatic joint)",

@@ -15,13 +15,15 @@ import pinocchio as pin
 
 
 class UrdfPinocchio:
-    def __init__(self, path, tip: str, lock: tuple[str, ...] = (), armature=None):
+    def __init__(self, path, tip: str, lock: tuple[str, ...] = (), armature=None, gravity=None):
         model = pin.buildModelFromUrdf(str(path))
         if lock:
             ids = [model.getJointId(n) for n in lock]
             model = pin.buildReducedModel(model, ids, pin.neutral(model))
         if armature is not None:
             model.armature = np.asarray(armature, dtype=float)
+        if gravity is not None:  # URDF has no gravity: Pinocchio's default is (0, 0, -9.81)
+            model.gravity = pin.Motion(np.asarray(gravity, dtype=float), np.zeros(3))
         self.model = model
         self.data = model.createData()
         self.names = list(model.names)[1:]

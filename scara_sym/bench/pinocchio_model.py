@@ -16,6 +16,9 @@ Conventions (docs/conventions.md) and how they map onto Pinocchio:
   Pinocchio joint i's frame is ``frame_{i-1} * pre_i * J(q_i)``; the D-H frame i (where link i's
   inertia lives) is that times ``post_i``.  Joint i's placement in its parent joint is therefore
   ``post_{i-1} * pre_i`` (``base * pre_1`` for the first joint, the universe being the world).
+* General joint frames (convention "frames"): ``pre_i = origin_i J(axis_i, offset_i)``, ``post_i = I``, the
+  joint a JointModelRevoluteUnaligned / JointModelPrismaticUnaligned about / along the axis
+  (scara_sym/spec_frames.py).
 * ``T_world_tool = base * T_01 * ... * T_{n-1,n} * tool``: an OP_FRAME "tool" on the last joint.
 * Inertia ``[Ixx, Iyy, Izz, Ixy, Iyz, Ixz]`` are the entries of the 3x3 tensor about the centre of
   mass in link frame i, which is what ``pin.Inertia(mass, lever, I3)`` takes (lever = the CoM).
@@ -67,8 +70,8 @@ def build_model(spec, pin=None, link_frames: bool = False) -> PinocchioModel:
     "link<i>" at each D-H frame i = 1..n."""
     if pin is None:
         import pinocchio as pin
-    if spec.convention not in ("modified", "standard"):
-        raise ValueError(f"{spec.name}: unknown D-H convention {spec.convention!r}")
+    if spec.convention not in ("modified", "standard", "frames"):
+        raise ValueError(f"{spec.name}: unknown convention {spec.convention!r}")
 
     def se3(T):
         T = np.asarray(T, dtype=float)
@@ -95,7 +98,14 @@ def build_model(spec, pin=None, link_frames: bool = False) -> PinocchioModel:
         else:
             raise ValueError(f"{spec.name}: joint {i}: unknown joint type {jt.type!r}")
         # T_{i-1,i} = pre * J(q_i) * post, J = Rz(q) or Tz(q) (Rz and Tz commute)
-        if spec.convention == "modified":
+        if jt.frame is not None:  # a general joint frame: pre = origin J(axis, offset), J about/along the axis
+            from ..spec_frames import split
+
+            part = split(spec, jt)
+            jmodel = (pin.JointModelRevoluteUnaligned if jt.type == "revolute" else pin.JointModelPrismaticUnaligned)(
+                *[float(x) for x in part.axis])
+            pre, post = se3(part.pre), pin.SE3.Identity()
+        elif spec.convention == "modified":
             pre = rot("x", jt.alpha) * trans("x", jt.a) * rot("z", theta_c) * trans("z", d_c)
             post = pin.SE3.Identity()
         else:

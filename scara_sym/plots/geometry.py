@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from ..errors import InputError
+from ..spec_frames import origin_transform
 
 __all__ = ["reach", "robot_geometry", "limit_violations", "equal_limits", "triad_segments", "cylinder", "base_disk",
            "fmt_q"]
@@ -18,7 +19,7 @@ def reach(robot) -> float:
     """A length scale of the robot [m]: the sum of its link lengths, offsets and strokes."""
     total = 0.0
     for j in robot.spec.joints:
-        total += abs(j.a)
+        total += abs(j.a) + (float(np.linalg.norm(j.frame.xyz)) if j.frame is not None else 0.0)
         total += abs(j.d) if j.letter == "R" else max(abs(j.qlim[0] + j.offset), abs(j.qlim[1] + j.offset))
     tool = np.asarray(robot.spec.tool, dtype=float)
     total += float(np.linalg.norm(tool[:3, 3]))
@@ -45,7 +46,11 @@ def robot_geometry(robot, frames: np.ndarray) -> dict:
     chain = [O[:, 0]]
     pos, axis, travel, rail = [], [], {}, {}
     for i, j in enumerate(spec.joints, start=1):
-        if modified:
+        if j.frame is not None:  # a general joint frame: straight from origin i-1 to the joint, axis u
+            start = frames[:, i - 1] @ origin_transform(j)
+            ax = frames[:, i, :3, :3] @ (np.asarray(j.frame.axis, dtype=float) / np.linalg.norm(j.frame.axis))
+            kink, d_from, d_to = start[:, :3, 3], start[:, :3, 3], O[:, i]
+        elif modified:
             kink = O[:, i - 1] + j.a * X[:, i - 1]
             d_from, d_to, ax = kink, O[:, i], Z[:, i]
         else:
@@ -54,7 +59,7 @@ def robot_geometry(robot, frames: np.ndarray) -> dict:
         chain += [kink, O[:, i]]
         axis.append(ax)
         if j.letter == "R":
-            pos.append(O[:, i] if modified else O[:, i - 1])
+            pos.append(O[:, i] if modified or j.frame is not None else O[:, i - 1])
         else:
             pos.append(d_to)  # the moving end
             travel[i - 1] = np.stack([d_from, d_to], axis=1)

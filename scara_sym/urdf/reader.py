@@ -238,7 +238,7 @@ def _joint(doc: _Doc, el: ET.Element) -> UJoint:
     lim = _one(doc, el, "limit")
     limit = None
     if lim is not None:
-        # "inf" (no limit, as scara-sym writes a motor without one) reads as no limit
+        # "inf" (no limit) reads as no limit
         effort = math.nan if lim.get("effort") == "inf" else doc.number(lim, "effort", el, default=math.nan)
         velocity = math.nan if lim.get("velocity") == "inf" else doc.number(lim, "velocity", el, default=math.nan)
         limit = Limit(lower=doc.number(lim, "lower", el, default=0.0), upper=doc.number(lim, "upper", el, default=0.0),

@@ -5,11 +5,12 @@ file's base transform, "link1".."linkN" (URDF's link i frame is joint i's motion
 scara_sym/spec_frames.py; the D-H frame i where the inertia lives is placed by the <inertial>
 origin), and a fixed joint "tool_joint" to the link "tool". Joint i's origin is post_{i-1} pre_i.
 
-Motors: <limit effort velocity> at the link side (peak_torque |G|, max_speed / |G|; "inf" when the
-motor has no limit), <dynamics damping = G^2 B, friction = |G| Tc> (the mean of |Tc_pos| and |Tc_neg|
+Motors: <limit effort velocity> at the link side (peak_torque |G|, max_speed / |G|; NO_LIMIT = 1e6 when
+the motor has no limit, as URDF readers refuse inf), <dynamics damping = G^2 B, friction = |G| Tc> (the mean of |Tc_pos| and |Tc_neg|
 when they differ, said in a comment), and per joint with motor data a <transmission> with the gear
 ratio as <mechanicalReduction> (ROS) and Drake's <drake:rotor_inertia>, <drake:gear_ratio>, the
 reflected rotor inertia G^2 Jm in a comment (Pinocchio's model.armature), and the exact motor table
+(every joint has one)
 in <scara_sym:motor>, which scara-sym's import reads back (so import(export) has the same dynamics).
 Gravity goes in <scara_sym:gravity xyz>. Names are XML-escaped; comments hold no "--".
 """
@@ -44,6 +45,14 @@ def _comment(text: str) -> str:
 def _n(x: float) -> str:
     x = float(x)
     return "inf" if x == math.inf else repr(x + 0.0)
+
+
+#: what <limit effort velocity> holds for a motor without that limit (URDF readers refuse inf)
+NO_LIMIT = 1e6
+
+
+def _limit(x: float) -> str:
+    return _n(NO_LIMIT if math.isinf(x) else x)
 
 
 def _v(v) -> str:
@@ -94,8 +103,11 @@ def spec_to_urdf(spec: RobotSpec) -> str:
         L += [f"  <joint name={q(j.name)} type={q(j.type)}>", f"    {_origin(placement)}",
               f"    <parent link={q(link_names[i])}/>", f"    <child link={q(link_names[i + 1])}/>",
               f'    <axis xyz="{_v(s.axis)}"/>',
-              f'    <limit lower="{_n(j.qlim[0])}" upper="{_n(j.qlim[1])}" effort="{_n(m.joint_torque_limit)}" '
-              f'velocity="{_n(m.joint_speed_limit)}"/>']
+              f'    <limit lower="{_n(j.qlim[0])}" upper="{_n(j.qlim[1])}" effort="{_limit(m.joint_torque_limit)}" '
+              f'velocity="{_limit(m.joint_speed_limit)}"/>']
+        if math.isinf(m.peak_torque) or math.isinf(m.max_speed):
+            L.append("    " + _comment(f"no motor limit in the robot file: {_n(NO_LIMIT)} stands for none (URDF "
+                                       "requires effort and velocity); the transmission's scara_sym:motor says inf"))
         tc_pos, tc_neg = m.Tc
         friction = abs(m.G) * (tc_pos if tc_neg == -tc_pos else (abs(tc_pos) + abs(tc_neg)) / 2)
         if tc_neg != -tc_pos:
@@ -115,8 +127,6 @@ def spec_to_urdf(spec: RobotSpec) -> str:
           f"  <link name={q(tool)}/>"]
     for j in spec.joints:
         m = j.motor
-        if (m.Jm, m.G, m.B, m.Tc) == (0.0, 1.0, 0.0, (0.0, 0.0)) and math.isinf(m.peak_torque) and math.isinf(m.max_speed):
-            continue
         L += [f"  <transmission name={q(j.name + '_transmission')}>",
               "    " + _comment(f"motor of joint {j.name}: rotor inertia Jm = {m.Jm:g} kg m^2, gear ratio G = {m.G:g}; "
                                 f"reflected at the joint G^2 Jm = {m.G ** 2 * m.Jm:g} kg m^2 (Pinocchio: armature)"),
