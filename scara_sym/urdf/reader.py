@@ -186,7 +186,13 @@ class _Doc:
         if len(parts) != 3:
             hint = " (a xacro expression: run xacro on the file first)" if "$" in raw else ""
             raise self.fail(el, f"{key}={raw!r}: expected 3 numbers separated by spaces{hint}", owner)
-        return tuple(self.float_of(el, key, p, owner) for p in parts)  # type: ignore[return-value]
+        out = []
+        for part in parts:
+            try:
+                out.append(self.float_of(el, key, part, owner))
+            except UrdfError as e:
+                raise self.fail(el, f"{key}={raw!r}: {str(e).rsplit(': ', 1)[-1]} ({part!r})", owner) from None
+        return tuple(out)  # type: ignore[return-value]
 
 
 def _local(tag) -> str:
