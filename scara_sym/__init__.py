@@ -20,7 +20,7 @@ from .version import VERSION as __version__
 #: the modules users reach as attributes of the package (`scara_sym.trajectory.quintic(...)`), imported
 #: lazily on first access so that `import scara_sym` stays fast
 SUBMODULES = ("animation", "cartesian", "control", "derive", "display", "generated", "ik", "numeric_ik", "optimize",
-              "plots", "simulate", "sizing", "trajectory", "transforms", "workspace")
+              "plots", "simulate", "sizing", "trajectory", "transforms", "urdf", "workspace")
 
 __all__ = ["load", "Robot", "default_robot_file", "shipped_robots", "ScaraSymError", "RobotFileError",
            "DerivationError", "GeneratedCodeError", "InputError", "LimitError", "UnreachableError", "RobotFileWarning",
