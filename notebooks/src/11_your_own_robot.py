@@ -201,3 +201,47 @@ offset = default.with_params(rx_4=0.02)
 q_a, q_b = np.array([0.0, 0.5, 0.1, 0.0]), np.array([0.0, 0.5, 0.1, 1.5])
 print("default M(q4 = 0) - M(q4 = 1.5):\n", default.mass_matrix(q_a) - default.mass_matrix(q_b))
 print("rx_4 = 0.02: M(q4 = 0) - M(q4 = 1.5):\n", offset.mass_matrix(q_a) - offset.mass_matrix(q_b))
+
+# %% [markdown]
+# ## From a URDF
+#
+# A robot that comes as URDF loads the same way: `scara_sym.load("arm.urdf", base=..., tip=...)`
+# takes the serial chain from the base link to the tip link and writes it as a robot file in
+# general joint frames (each joint's `origin = { xyz, rpy }` and `axis`, URDF's meaning), then
+# derives it. Here a double pendulum, written as URDF: joint 1 about y, joint 2 without an `<axis>`
+# (URDF's default, x). Its closed-form $M$ with the file's numbers:
+
+# %%
+import sympy as sp
+
+from scara_sym import urdf
+from scara_sym.derive.pipeline import derive
+
+pendulum_urdf = work / "pendulum2.urdf"
+pendulum_urdf.write_text("""<robot name="pendulum2">
+  <link name="world"/>
+  <joint name="shoulder" type="revolute">
+    <parent link="world"/> <child link="upper"/> <origin xyz="0 0 1.0"/> <axis xyz="0 1 0"/>
+    <limit lower="-3.14" upper="3.14" effort="30" velocity="5"/>
+  </joint>
+  <link name="upper"><inertial><origin xyz="0 0 -0.25"/><mass value="1.0"/>
+    <inertia ixx="0.0210" iyy="0.0210" izz="0.0005" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="elbow" type="revolute">
+    <parent link="upper"/> <child link="lower"/> <origin xyz="0 0 -0.5"/>
+    <limit lower="-3.14" upper="3.14" effort="20" velocity="5"/>
+  </joint>
+  <link name="lower"><inertial><origin xyz="0 0 -0.2"/><mass value="0.7"/>
+    <inertia ixx="0.0094" iyy="0.0094" izz="0.0003" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>
+""")
+pendulum = scara_sym.load(pendulum_urdf, progress=lambda m: None)
+print(pendulum)
+spec = pendulum.spec
+d = derive(spec, (pendulum.folder / "robot.toml").read_bytes(), progress=lambda m: None, check=False)
+numbers = {**dict(zip(d.sym.params, spec.params())), **d.sym.consts}
+M = d.dyn.M.xreplace(d.dyn.groups.substitution()).xreplace(numbers)
+M = M.applyfunc(lambda e: sp.nsimplify(sp.expand(e), tolerance=1e-12, rational=True))
+display(Markdown(f"$$M(q) = {sp.latex(M)}$$"))
+q = np.array([0.3, -0.8])
+print("M(q) numerically, from the generated Functions:\n", pendulum.mass_matrix(q))
+print("the closed form at the same q:\n", np.array(M.subs(dict(zip(d.sym.q, q))), dtype=float))
