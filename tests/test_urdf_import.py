@@ -190,3 +190,18 @@ def test_export_urdf_command_of_a_general_frame_file(tmp_path):
     first = scara_sym.spec.read_robot(toml)
     assert [(j.mass, j.com, j.inertia, j.qlim) for j in again.joints] == [(j.mass, j.com, j.inertia, j.qlim)
                                                                           for j in first.joints]
+
+
+def test_motor_data_turns_link_side_limits_and_friction_to_the_shaft():
+    spec = urdf.import_spec(HERE / "pendulum2.urdf", motors={"elbow": {"G": 10.0, "Jm": 1e-4}})
+    shoulder, elbow = (j.motor for j in spec.joints)
+    assert (shoulder.G, shoulder.peak_torque, shoulder.max_speed) == (1.0, 30.0, 5.0)  # link side, G = 1
+    assert (elbow.G, elbow.Jm) == (10.0, 1e-4)
+    # <limit effort=20 velocity=5>, <dynamics damping=0.05 friction=0.02> at the link side
+    assert np.isclose(elbow.joint_torque_limit, 20.0) and np.isclose(elbow.joint_speed_limit, 5.0)
+    assert np.isclose(elbow.G ** 2 * elbow.B, 0.05) and np.isclose(abs(elbow.G) * elbow.Tc[0], 0.02)
+    assert elbow.Tc[1] == -elbow.Tc[0]
+    with pytest.raises(urdf.UrdfError, match=r"motors\['elbow'\]: unknown key 'gear'"):
+        urdf.import_spec(HERE / "pendulum2.urdf", motors={"elbow": {"gear": 10.0}})
+    with pytest.raises(urdf.UrdfError, match=r"motors: 'wrist' is not a moving joint of the chain; those are 'shoulder'"):
+        urdf.import_spec(HERE / "pendulum2.urdf", motors={"wrist": {"G": 10.0}})

@@ -240,6 +240,10 @@ def import_chain(model: UrdfModel, base: str | None = None, tip: str | None = No
     other = sorted(model.ignored - {"visual", "collision"})
     if other:
         notices.append(f"elements not read: {', '.join('<' + o + '>' for o in other)}")
+    stray = sorted(set(motors or {}) - {j.name for j, *_ in joints_out})
+    if stray:
+        raise UrdfError(f"motors: {', '.join(map(repr, stray))} {'is' if len(stray) == 1 else 'are'} not a moving joint "
+                        f"of the chain; those are {', '.join(repr(j.name) for j, *_ in joints_out)}")
     toml = _robot_file(model, name or robot_name(model.name), base, tip, joints_out, tool, motors or {}, notices,
                        VERSION)
     return Imported(toml=toml, notices=notices, base=base, tip=tip, joints=[j.name for j, *_ in joints_out])
