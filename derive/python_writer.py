@@ -82,6 +82,10 @@ def header_text(version: str, source, sha: str, command: str) -> str:
     return HEADER.format(version=version, source=safe_name(source), sha=sha, command=safe_command(command))
 
 
+#: the most terms of a sum printed flat (see CasadiPrinter._print_Add)
+ADD_CHUNK = 100
+
+
 class CasadiPrinter(StrPrinter):
     """Python source for casadi SX arithmetic (also valid on plain floats)."""
 
@@ -128,6 +132,18 @@ class CasadiPrinter(StrPrinter):
 
     def _print_Abs(self, expr):
         return f"abs({self._print(expr.args[0])})"
+
+    def _print_Add(self, expr, order=None):
+        """A sum of more than ADD_CHUNK terms as a sum of parenthesised chunks: Python compiles a flat
+        a + b + ... of N terms as N nested operations and refuses a few thousand (RecursionError)."""
+        terms = self._as_ordered_terms(expr, order=order)
+        if len(terms) <= ADD_CHUNK:
+            return super()._print_Add(expr, order=order)
+        parts = [super(CasadiPrinter, self)._print_Add(sp.Add(*terms[k:k + ADD_CHUNK], evaluate=False), order=order)
+                 for k in range(0, len(terms), ADD_CHUNK)]
+        while len(parts) > ADD_CHUNK:
+            parts = [" + ".join(f"({x})" for x in parts[k:k + ADD_CHUNK]) for k in range(0, len(parts), ADD_CHUNK)]
+        return " + ".join(f"({x})" for x in parts)
 
     def _print_Pow(self, expr, rational=False):
         b, e = expr.as_base_exp()
