@@ -113,7 +113,7 @@ def test_coordinate_axes_are_exact_and_skew_axes_float():
 
 @pytest.fixture(scope="module")
 def pendulum():
-    return scara_sym.load(HERE / "pendulum2.urdf", progress=lambda m: None)
+    return scara_sym.load(HERE / "pendulum2.urdf", progress=lambda m: None, backend="interpreted")
 
 
 def test_writers_and_runtime_on_a_general_frame_robot(pendulum, tmp_path):

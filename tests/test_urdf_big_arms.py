@@ -23,12 +23,12 @@ def _quiet(msg):
 
 @pytest.fixture(scope="module")
 def ur5():
-    return scara_sym.load(HERE / "ur5_like.urdf", progress=_quiet)
+    return scara_sym.load(HERE / "ur5_like.urdf", progress=_quiet, backend="interpreted")
 
 
 @pytest.fixture(scope="module")
 def panda():
-    return scara_sym.load(HERE / "panda_like.urdf", tip="panda_hand", progress=_quiet)
+    return scara_sym.load(HERE / "panda_like.urdf", tip="panda_hand", progress=_quiet, backend="interpreted")
 
 
 def test_ur5_like_agrees_with_pinocchio(ur5):

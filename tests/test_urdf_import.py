@@ -26,7 +26,7 @@ def _quiet(msg):
 
 
 def _load(name: str, **kw):
-    return scara_sym.load(HERE / f"{name}.urdf", progress=_quiet, **kw)
+    return scara_sym.load(HERE / f"{name}.urdf", progress=_quiet, backend="interpreted", **kw)
 
 
 def _assert_agree(worst: dict, what: str):
