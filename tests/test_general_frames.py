@@ -136,3 +136,14 @@ def test_writers_and_runtime_on_a_general_frame_robot(pendulum, tmp_path):
     built = build_model(pendulum.spec, pin)
     M = pin.crba(built.model, built.model.createData(), q)
     assert np.allclose(np.triu(M) + np.triu(M, 1).T, pendulum.mass_matrix(q), atol=1e-13)
+
+
+def test_plot_of_a_general_frame_robot(pendulum, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from scara_sym.plots import plot_robot
+
+    out = tmp_path / "pendulum.png"
+    plot_robot(pendulum, [0.4, -0.7], out, frames=True)
+    assert out.stat().st_size > 1000
