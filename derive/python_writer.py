@@ -139,8 +139,9 @@ class CasadiPrinter(StrPrinter):
         terms = self._as_ordered_terms(expr, order=order)
         if len(terms) <= ADD_CHUNK:
             return super()._print_Add(expr, order=order)
-        parts = [super(CasadiPrinter, self)._print_Add(sp.Add(*terms[k:k + ADD_CHUNK], evaluate=False), order=order)
-                 for k in range(0, len(terms), ADD_CHUNK)]
+        parts = [self._print(chunk[0]) if len(chunk) == 1  # Add of one term is that term itself
+                 else super(CasadiPrinter, self)._print_Add(sp.Add(*chunk, evaluate=False), order=order)
+                 for chunk in (terms[k:k + ADD_CHUNK] for k in range(0, len(terms), ADD_CHUNK))]
         while len(parts) > ADD_CHUNK:
             parts = [" + ".join(f"({x})" for x in parts[k:k + ADD_CHUNK]) for k in range(0, len(parts), ADD_CHUNK)]
         return " + ".join(f"({x})" for x in parts)

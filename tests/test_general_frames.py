@@ -147,3 +147,17 @@ def test_plot_of_a_general_frame_robot(pendulum, tmp_path):
     out = tmp_path / "pendulum.png"
     plot_robot(pendulum, [0.4, -0.7], out, frames=True)
     assert out.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("count", [101, 201, 250, 10_001])
+def test_long_sums_print_in_chunks_python_compiles(count):
+    """A seven-joint arm's closed forms have sums of thousands of terms: printed flat, Python's compiler
+    refuses them (RecursionError); in chunks they compile and keep their value, a lone last term too."""
+    from scara_sym.derive.python_writer import CasadiPrinter
+
+    xs = sp.symbols(f"x0:{count}", real=True)
+    e = sp.Add(*[(-1) ** k * (k % 7 + 1) * x for k, x in enumerate(xs)])
+    src = CasadiPrinter({}).doprint(e)
+    values = {x.name: 1.0 / (k + 1) for k, x in enumerate(xs)}
+    assert eval(compile(src, "<sum>", "eval"), {}, values) == pytest.approx(float(e.xreplace(
+        {x: values[x.name] for x in xs})), rel=1e-12)
