@@ -149,12 +149,14 @@ def test_plot_of_a_general_frame_robot(pendulum, tmp_path):
     assert out.stat().st_size > 1000
 
 
-@pytest.mark.parametrize("count", [101, 201, 250, 10_001])
-def test_long_sums_print_in_chunks_python_compiles(count):
+@pytest.mark.parametrize("count, chunk", [(101, 100), (201, 100), (250, 100), (3001, 100), (1001, 10)])
+def test_long_sums_print_in_chunks_python_compiles(count, chunk, monkeypatch):
     """A seven-joint arm's closed forms have sums of thousands of terms: printed flat, Python's compiler
     refuses them (RecursionError); in chunks they compile and keep their value, a lone last term too."""
+    from scara_sym.derive import python_writer
     from scara_sym.derive.python_writer import CasadiPrinter
 
+    monkeypatch.setattr(python_writer, "ADD_CHUNK", chunk)  # (1001, 10): chunks of chunks
     xs = sp.symbols(f"x0:{count}", real=True)
     e = sp.Add(*[(-1) ** k * (k % 7 + 1) * x for k, x in enumerate(xs)])
     src = CasadiPrinter({}).doprint(e)
