@@ -257,7 +257,7 @@ class _Pass:
         backend = _backend()
         if backend is not None:
             try:
-                self.f, _maps = compiled.build(f, backend.compiler, backend.folder, chunks=(1,))
+                self.f = compiled.build(f, backend.compiler, backend.folder, chunks=(1,)).single
                 self.kind = "compiled"
             except compiled.CompileError:
                 pass
