@@ -1,0 +1,200 @@
+"""Inverse dynamics by the recursive Newton-Euler algorithm, as a symbolic straight-line program.
+
+Stage 2b of the derivation. The Lagrangian closed form of tau = M qdd + C qd + G + F
+(derive/dynamics.py) is one polynomial per joint: small for the tutorial's SCARA, but at six
+joints it swells (the Puma 560: 1895 CasADi instructions). The recursive Newton-Euler algorithm
+computes the same torque through the chain's velocities, accelerations and forces, link by link,
+which costs O(n) instead of a polynomial with O(n^4) terms.
+
+The program walks the elementary factors of each D-H step (derive/kinematics.py,
+`Kinematics.steps`: Rx(alpha), Tx(a), Rz(theta), Tz(d) in the convention's order) instead of whole
+link transforms, so a twist of +-pi/2 is a permutation with signs, a joint rotation four products,
+a translation along one axis a few products: every vector is carried in the coordinates of the
+frame just passed.
+
+  forward, base to tip (frame 0: omega = 0, omega' = 0, a = -g in frame-0 coordinates):
+    rotation R (child = parent R):      omega <- R^T omega,  omega' <- R^T omega',  a <- R^T a
+      the joint's Rz(q_i + offset):     then omega' += omega x (qd_i z) + qdd_i z,  omega += qd_i z
+    translation p (in the parent's axes): a <- a + omega' x p + omega x (omega x p)
+      the joint's Tz(q_i + offset):     then a += 2 omega x (qd_i z) + qdd_i z
+  link i, in its frame i (h = m r the first moment, I_o = I_c + m (r.r E - r r^T) about the origin):
+    f_i = m a + omega' x h + omega x (omega x h),   n_i = I_o omega' + omega x (I_o omega) + h x a
+  backward, tip to base, the wrench of links i..n at each factor's child side:
+    f <- R f,  n <- R n  (rotation),   n <- n + p x f  (translation)
+    tau_i = n . z at the child side of joint i's Rz (revolute), f . z at its Tz (prismatic)
+  tau_i += G_i^2 Jm_i qdd_i + F_i(qd_i)   (the rotor and friction terms of docs/conventions.md)
+
+Every intermediate that is not a number, a symbol or a number times a symbol is named (rne0,
+rne1, ...): the program is a list of small assignments, linear in size, with parameters as
+symbols (so the parametric Function takes new masses); zeros of the robot file (a centre of mass
+on an axis, products of inertia) fold away when the numbers come in.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from .kinematics import Kinematics, rot_x, rot_z
+
+#: prefix of the program's intermediate symbols
+PREFIX = "rne"
+
+
+@dataclass
+class Program:
+    """A straight-line program: `assignments` (symbol, expression) in order, each using only the
+    inputs, the parameters and earlier symbols; `outputs` the results (an n x 1 matrix: tau)."""
+
+    assignments: list[tuple[sp.Symbol, sp.Expr]]
+    outputs: sp.Matrix
+
+    def expanded(self) -> sp.Matrix:
+        """The outputs with every intermediate substituted (for checks on small robots only)."""
+        values: dict = {}
+        for s, e in self.assignments:
+            values[s] = e.xreplace(values)
+        return self.outputs.xreplace(values)
+
+
+class _Recorder:
+    def __init__(self):
+        self.assignments: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def let(self, e: sp.Expr) -> sp.Expr:
+        """e itself when trivial (a number, a symbol, a number times a symbol), else a new symbol for it."""
+        e = sp.expand(e)
+        if e.is_Number or e.is_Symbol:
+            return e
+        if e.is_Mul and len(e.args) == 2 and e.args[0].is_Number and e.args[1].is_Symbol:
+            return e
+        s = sp.Symbol(f"{PREFIX}{len(self.assignments)}", real=True)
+        self.assignments.append((s, e))
+        return s
+
+    def vec(self, v) -> list:
+        return [self.let(x) for x in v]
+
+
+def _cross(a, b):
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
+def _add(*vs):
+    return [sp.Add(*xs) for xs in zip(*vs)]
+
+
+def _rotation(kind: str, val) -> sp.Matrix:
+    return (rot_x(val) if kind == "Rx" else rot_z(val))[:3, :3]
+
+
+def _apply(R: sp.Matrix, v) -> list:
+    return [sp.Add(*[R[r, c] * v[c] for c in range(3)]) for r in range(3)]
+
+
+def _apply_t(R: sp.Matrix, v) -> list:
+    return [sp.Add(*[R[c, r] * v[c] for c in range(3)]) for r in range(3)]
+
+
+def _offset(kind: str, val) -> list:
+    return [val, 0, 0] if kind == "Tx" else [0, 0, val]
+
+
+def _inertia(sym, i):
+    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (sym.link(i, k) for k in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz"))
+    return sp.Matrix([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+
+
+def _wrench_origin(rec, sym, i, w, wd, a):
+    """Link i's wrench about its frame's origin from the first moment h = m r and the inertia about the
+    origin I_o: f = m a + w' x h + w x (w x h), n = I_o w' + w x (I_o w) + h x a."""
+    m = sym.link(i, "m")
+    r = [sym.link(i, k) for k in ("rx", "ry", "rz")]
+    h = rec.vec([m * x for x in r])
+    rr = sp.Matrix(r)
+    Io = _inertia(sym, i) + m * ((rr.T * rr)[0, 0] * sp.eye(3) - rr * rr.T)
+    Io = sp.Matrix(3, 3, lambda u, v: rec.let(Io[min(u, v), max(u, v)]))
+    f = rec.vec(_add([m * x for x in a], _cross(wd, h), _cross(w, _cross(w, h))))
+    n = rec.vec(_add(_apply(Io, wd), _cross(w, _apply(Io, w)), _cross(h, a)))
+    return f, n
+
+
+def _wrench_com(rec, sym, i, w, wd, a):
+    """Link i's wrench about its frame's origin through its centre of mass r:
+    a_c = a + w' x r + w x (w x r), f = m a_c, n = I_c w' + w x (I_c w) + r x f."""
+    m = sym.link(i, "m")
+    r = [sym.link(i, k) for k in ("rx", "ry", "rz")]
+    Ic = _inertia(sym, i)
+    ac = rec.vec(_add(a, _cross(wd, r), _cross(w, rec.vec(_cross(w, r)))))
+    f = rec.vec([m * x for x in ac])
+    n = rec.vec(_add(_apply(Ic, wd), _cross(w, rec.vec(_apply(Ic, w))), _cross(r, f)))
+    return f, n
+
+
+def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Program:
+    """The recursive Newton-Euler program of tau(q, qd, qdd) for `kin`'s robot (module docstring):
+    rigid-body torque plus the rotor term G^2 Jm qdd and `friction` (the F of derive/dynamics.py)."""
+    sym, spec, n = kin.sym, kin.spec, kin.sym.n
+    rec = _Recorder()
+
+    def joint_of(val):
+        """The joint whose variable the factor's value carries, or None (a constant factor)."""
+        for i, qi in enumerate(sym.q):
+            if sp.sympify(val).has(qi):
+                return i
+        return None
+
+    # forward: motion of each frame, in its own coordinates
+    Rb = kin.base[:3, :3]
+    g = sp.Matrix(sym.gravity)
+    w = [sp.Integer(0)] * 3
+    wd = [sp.Integer(0)] * 3
+    a = rec.vec(_apply_t(Rb, [-x for x in g]))
+    link_state = []
+    for i in range(n):
+        for kind, val in kin.steps[i]:
+            j = joint_of(val)
+            if kind in ("Rx", "Rz"):
+                R = _rotation(kind, val)
+                w, wd, a = rec.vec(_apply_t(R, w)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
+                if j is not None:
+                    qd, qdd = sym.qd[j], sym.qdd[j]
+                    wd = rec.vec([wd[0] + w[1] * qd, wd[1] - w[0] * qd, wd[2] + qdd])
+                    w = [w[0], w[1], rec.let(w[2] + qd)]
+            else:
+                p = _offset(kind, val)
+                wp = _cross(w, p)
+                a = rec.vec(_add(a, _cross(wd, p), _cross(w, wp)))
+                if j is not None:
+                    qd, qdd = sym.qd[j], sym.qdd[j]
+                    a = rec.vec([a[0] + 2 * w[1] * qd, a[1] - 2 * w[0] * qd, a[2] + qdd])
+        link_state.append((w, wd, a))
+
+    # each link's own wrench about its frame's origin
+    own = []
+    for i, (w, wd, a) in enumerate(link_state):
+        own.append((_wrench_com if form == "com" else _wrench_origin)(rec, sym, i, w, wd, a))
+
+    # backward: the wrench of links i..n, down to each joint
+    tau = [None] * n
+    f, nn = [sp.Integer(0)] * 3, [sp.Integer(0)] * 3
+    for i in reversed(range(n)):
+        f = rec.vec(_add(f, own[i][0]))
+        nn = rec.vec(_add(nn, own[i][1]))
+        for kind, val in reversed(kin.steps[i]):
+            j = joint_of(val)
+            if kind in ("Rx", "Rz"):
+                if j is not None and spec.joints[j].type == "revolute":
+                    tau[j] = nn[2]
+                R = _rotation(kind, val)
+                f, nn = rec.vec(_apply(R, f)), rec.vec(_apply(R, nn))
+            else:
+                if j is not None and spec.joints[j].type == "prismatic":
+                    tau[j] = f[2]
+                p = _offset(kind, val)
+                nn = rec.vec(_add(nn, _cross(p, f)))
+    out = []
+    for i in range(n):
+        rotor = sym.link(i, "G") ** 2 * sym.link(i, "Jm") * sym.qdd[i]
+        out.append(rec.let(tau[i] + rotor) + friction[i] if friction is not None else rec.let(tau[i] + rotor))
+    return Program(assignments=rec.assignments, outputs=sp.Matrix(out))
