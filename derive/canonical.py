@@ -194,6 +194,15 @@ class TrigRing:
             out[tuple(kk)] = c
         return out
 
+    def _rate(self, k: int, v: sp.Symbol):
+        """d(angle atom k)/dv as a ring element (memoised: angles are linear in the joint variables)."""
+        memo = self.__dict__.setdefault("_rates", {})
+        key = (k, v)
+        if key not in memo:
+            rate = sp.diff(self.args[k], v)
+            memo[key] = self.R.from_expr(sp.sympify(rate)) if rate != 0 else None
+        return memo[key]
+
     def diff(self, d: dict, v: sp.Symbol) -> dict:
         """d/dv with every angle atom linear in the joint variables."""
         out: dict = {}
@@ -203,10 +212,10 @@ class TrigRing:
                     continue
                 g = self.gens[k]
                 if k < 2 * len(self.args):
-                    rate = sp.diff(self.args[k // 2], v)
-                    if rate == 0:
+                    rate = self._rate(k // 2, v)
+                    if not rate:
                         continue
-                    factor = c * self.R.from_expr(sp.sympify(rate)) * e
+                    factor = c * rate * e
                     base = list(exps)
                     base[k] -= 1
                     other = k + 1 if k % 2 == 0 else k - 1  # sin' = cos, cos' = -sin

@@ -46,11 +46,27 @@ class Dynamics:
     F: sp.Matrix
     kinetic: sp.Expr
     potential: sp.Expr
-    tau: sp.Matrix  # M qdd + C qd + G + F
+    tau: sp.Matrix | None  # M qdd + C qd + G + F (None: not grouped, another formulation writes it)
     groups: ParameterGroups
+    ring: tuple = ()  # (TrigRing, the polynomials of tau - F): the Lagrangian torque before grouping
+
+    def lagrangian_tau(self) -> sp.Matrix:
+        """tau = M qdd + C qd + G + F in closed form (grouped on first use when the derivation did not)."""
+        if self.tau is None:
+            tr, tau = self.ring
+            self.tau = sp.Matrix([self.groups.collect_ring(tr, d) for d in tau]) + self.F
+        return self.tau
 
 
-def derive_dynamics(kin: Kinematics, progress=lambda msg: None) -> Dynamics:
+def friction(sym) -> sp.Matrix:
+    """F(qd)_i = B_i G_i^2 qd_i + |G_i| (Tc_pos_i [qd_i > 0] + Tc_neg_i [qd_i < 0]) (n x 1)."""
+    return sp.Matrix([sym.link(i, "B") * sym.link(i, "G") ** 2 * sym.qd[i]
+                      + sp.Abs(sym.link(i, "G")) * (sym.link(i, "Tc_pos") * StepPos(sym.qd[i])
+                                                    + sym.link(i, "Tc_neg") * StepNeg(sym.qd[i]))
+                      for i in range(sym.n)])
+
+
+def derive_dynamics(kin: Kinematics, progress=lambda msg: None, decide=None) -> Dynamics:
     """Stage 2: M, C, G, F, the energies and tau = M qdd + C qd + G + F of `kin`'s robot.
 
     M (n x n) = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G_i^2 Jm_i) from the link
@@ -58,7 +74,9 @@ def derive_dynamics(kin: Kinematics, progress=lambda msg: None) -> Dynamics:
     with V = -sum_i m_i g . p_ci; F (n,) = B G^2 qd + |G| (Tc_pos [qd > 0] + Tc_neg [qd < 0]);
     kinetic qd^T M qd / 2, potential V. Every entry is in TrigRing's canonical form with its
     compound parameter coefficients named once (`groups`: k0, k1, ...). `progress(msg)` is told
-    each step."""
+    each step. `decide(ring, tau_polynomials, F)`, if given, is asked before the closed forms are
+    grouped whether tau's Lagrangian closed form is wanted (False: another formulation writes the
+    torque; `Dynamics.lagrangian_tau()` still gives it on demand)."""
     sym, n = kin.sym, kin.sym.n
     variables = [*sym.q, *sym.qd, *sym.qdd]
     jac = [link_jacobians(kin, i) for i in range(n)]
@@ -111,20 +129,19 @@ def derive_dynamics(kin: Kinematics, progress=lambda msg: None) -> Dynamics:
     Gd = [tr.diff(Vd, qi) for qi in sym.q]
     progress("gravity torque from the potential energy")
 
-    F = sp.Matrix([sym.link(i, "B") * sym.link(i, "G") ** 2 * sym.qd[i]
-                   + sp.Abs(sym.link(i, "G")) * (sym.link(i, "Tc_pos") * StepPos(sym.qd[i])
-                                                 + sym.link(i, "Tc_neg") * StepNeg(sym.qd[i]))
-                   for i in range(n)])
+    F = friction(sym)
     KE = tr.scale(tr.add(*[tr.times_var(tr.times_var(M[r][c], sym.qd[r]), sym.qd[c]) for r in range(n) for c in range(n)]),
                   half)
     tau = [tr.add(*[tr.times_var(M[k][j], sym.qdd[j]) for j in range(n)], Cqd[k], Gd[k]) for k in range(n)]
 
+    want_tau = True if decide is None else decide(tr, tau, F)
     groups = ParameterGroups()
     grouped = lambda d: groups.collect_ring(tr, d)  # noqa: E731
     Mg = sp.Matrix(n, n, lambda r, c: grouped(M[r][c]))
     Cg = sp.Matrix(n, n, lambda r, c: grouped(C[r][c]))
     Gg = sp.Matrix([grouped(d) for d in Gd])
-    taug = sp.Matrix([grouped(d) for d in tau]) + F
+    taug = sp.Matrix([grouped(d) for d in tau]) + F if want_tau else None
     KEg, Vg = grouped(KE), grouped(Vd)
     progress(f"parameters grouped: {len(groups.order)} groups")
-    return Dynamics(M=Mg, C=Cg, G=Gg, F=F, kinetic=KEg, potential=Vg, tau=taug, groups=groups)
+    return Dynamics(M=Mg, C=Cg, G=Gg, F=F, kinetic=KEg, potential=Vg, tau=taug, groups=groups,
+                    ring=(tr, tau))

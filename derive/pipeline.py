@@ -29,7 +29,7 @@ import secrets
 import shutil
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import sympy as sp
@@ -38,18 +38,18 @@ from scara_sym.errors import DerivationError, GeneratedCodeError
 from scara_sym.spec import RobotSpec, read_robot
 from scara_sym.version import VERSION
 
-from . import quantities
-from .canonical import reduce_trig
-from .dynamics import Dynamics, derive_dynamics
+from . import formulation, probe, quantities
+from .dynamics import Dynamics, derive_dynamics, friction
 from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
 from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
+from .rne import FORMS, Program, derive_rne
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
 
 #: manifest fields that depend on the run, not on the input (left out of byte comparisons)
-VOLATILE_FIELDS = ("derivation_seconds", "total_seconds")
+VOLATILE_FIELDS = ("derivation_seconds", "total_seconds", "stage_seconds")
 
 
 @dataclass
@@ -61,6 +61,18 @@ class Derivation:
     dyn: Dynamics
     ik: ScaraIK | None
     seconds: float
+    #: the recursive Newton-Euler programs by form (derive/rne.py), and which formulation writes the
+    #: inverse dynamics with the instruction counts that decided it (derive/formulation.py)
+    programs: dict = field(default_factory=dict)
+    formulation: dict = field(default_factory=dict)
+    #: seconds per stage, in order (progress output and manifest)
+    stages: dict = field(default_factory=dict)
+
+    @property
+    def torque_program(self) -> Program | None:
+        """The Newton-Euler program that writes the inverse dynamics, or None (the Lagrangian closed form)."""
+        form = self.formulation.get("inverse_dynamics", "lagrangian")
+        return self.programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
 
     def closed_forms(self) -> dict[str, list[sp.Matrix]]:
         """The closed form of each quantity, keyed by its name in the table (derive/quantities.py):
@@ -74,7 +86,7 @@ class Derivation:
             "coriolis": [d.C],
             "gravity_torque": [d.G],
             "friction_torque": [d.F],
-            "inverse_dynamics": [d.tau],
+            "inverse_dynamics": [self.torque_program.outputs if self.torque_program else d.tau],
             "kinetic_energy": [sp.Matrix([[d.kinetic]])],
             "potential_energy": [sp.Matrix([[d.potential]])],
         }
@@ -107,8 +119,9 @@ class Derivation:
             if got != shapes:
                 raise DerivationError(f"{self.spec.name}: the closed form of {q.name} has outputs of shapes {got}, "
                                       f"its row in derive/quantities.py {dict(zip(names, shapes))}")
+            program = self.torque_program.assignments if q.name == "inverse_dynamics" and self.torque_program else ()
             out.append(Builder(q.name, q.summary(), [a.name for a in q.inputs], list(zip(names, mats)),
-                               collect=q.name not in _NOT_TRIG_POLYNOMIALS))
+                               collect=q.name not in _NOT_TRIG_POLYNOMIALS and not program, program=program))
         return out
 
 
@@ -120,84 +133,160 @@ def _progress_default(msg: str) -> None:
     print(f"  [derive] {msg}", file=sys.stderr, flush=True)
 
 
+class _Stages:
+    """Times the stages of a derivation: `mark(key, message)` ends the stage `key`, prints the message
+    with its seconds, and keeps them (Derivation.stages, the manifest's stage_seconds)."""
+
+    #: derive_dynamics' progress messages -> stage keys
+    KEYS = (("mass matrix", "mass_matrix"), ("Coriolis", "coriolis"), ("gravity", "gravity"),
+            ("parameters grouped", "grouping"), ("inverse dynamics:", "formulation"))
+
+    def __init__(self, progress):
+        self.progress, self.seconds, self.t = progress, {}, time.perf_counter()
+
+    def mark(self, key: str | None, msg: str) -> None:
+        now = time.perf_counter()
+        if key is None:
+            key = next((k for prefix, k in self.KEYS if msg.startswith(prefix)), "other")
+        self.seconds[key] = round(self.seconds.get(key, 0.0) + now - self.t, 3)
+        self.t = now
+        self.progress(f"{msg} ({now - self._start:.2f} s)" if hasattr(self, "_start") else msg)
+
+    def start(self) -> "_Stages":
+        self._start = self.t = time.perf_counter()
+        return self
+
+
 def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_default, check: bool = True) -> Derivation:
-    """Run the symbolic stages for a validated robot; `check` runs the identities of `check_derivation`."""
+    """Run the symbolic stages for a validated robot; `check` runs the identities of `check_derivation`.
+    Each stage's message ends with the seconds since the start; Derivation.stages keeps each stage's time."""
     t0 = time.perf_counter()
     if robot_text is None:
         robot_text = Path(spec.source).read_bytes()
+    st = _Stages(progress).start()
     progress(f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention} D-H")
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
-    progress("link frames, tool pose and geometric Jacobian")
-    dyn = derive_dynamics(kin, progress=progress)
-    ik = derive_scara_ik(kin)
-    progress("closed-form inverse kinematics: " + (f"SCARA family ({spec.joint_types}), two elbow branches"
-                                                     if ik else "not a SCARA-family chain, numerical IK only"))
-    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=ik, seconds=0.0)
+    st.mark("kinematics", "link frames, tool pose and geometric Jacobian")
+    F = friction(sym)
+    programs = {form: derive_rne(kin, F, form) for form in FORMS}
+    st.mark("newton_euler", "recursive Newton-Euler programs of the inverse dynamics: "
+            + ", ".join(f"{form} {len(p.assignments)} steps" for form, p in programs.items()))
+    choice: dict = {}
+
+    def decide(tr, tau, F):
+        counts = {f"newton_euler_{form}": formulation.builder_count(_program_source(sym, form, p), "inverse_dynamics",
+                                                                     ["q", "qd", "qdd"], spec, sym)
+                  for form, p in programs.items()}
+        counts["lagrangian_estimate"] = formulation.ring_count(spec, sym, tr, tau, F)
+        choice.update(counts=counts)
+        st.mark("formulation", "instruction counts of the inverse dynamics: "
+                + ", ".join(f"{k} {v}" for k, v in counts.items()))
+        best = min(v for k, v in counts.items() if k.startswith("newton_euler"))
+        return counts["lagrangian_estimate"] < formulation.CLOSE * best  # close: group and count it as written
+
+    dyn = derive_dynamics(kin, progress=lambda msg: st.mark(None, msg), decide=decide)
+    counts = choice["counts"]
+    if dyn.tau is not None:
+        b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", dyn.tau)])
+        counts["lagrangian"] = formulation.builder_count(_builder_text(sym, dyn, b), "inverse_dynamics",
+                                                         ["q", "qd", "qdd"], spec, sym, dyn.groups.order)
+    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
+    chosen = next(k for k, _ in ranked if k != "lagrangian_estimate")
+    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=None, seconds=0.0,
+                   programs=programs, formulation={"inverse_dynamics": chosen, "forward_dynamics_torque": chosen,
+                                                   "instructions": dict(sorted(counts.items()))})
+    st.mark("formulation", f"inverse dynamics: {chosen} ({counts[chosen]} CasADi instructions; "
+            + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k != chosen) + ")")
+    d.ik = derive_scara_ik(kin)
+    st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
+        f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
     if check:
-        check_derivation(d)
-        progress("symbolic checks passed: M symmetric, dM/dt - 2C skew-symmetric, tau = M qdd + C qd + G + F")
+        how = check_derivation(d)
+        st.mark("checks", f"checks passed ({how}): M symmetric, dM/dt - 2C skew-symmetric, "
+                "tau = M qdd + C qd + G + F for every formulation")
     d.seconds = time.perf_counter() - t0
+    d.stages = dict(st.seconds)
     return d
 
 
-def check_derivation(d: Derivation) -> None:
+def _program_source(sym, form: str, program: Program) -> str:
+    b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", program.outputs)], collect=False,
+                program=program.assignments)
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
+                          {s: i for i, s in enumerate(sym.params)}, {})
+
+
+def _builder_text(sym, dyn, b: Builder) -> str:
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
+                          {s: i for i, s in enumerate(sym.params)},
+                          {s: i for i, (s, _) in enumerate(dyn.groups.order)})
+
+
+def check_derivation(d: Derivation, points: int = 2) -> str:
     """Refuse a derivation whose M is not symmetric, whose dM/dt - 2C is not skew-symmetric, or
-    whose tau is not M qdd + C qd + G + F. All three are checked symbolically (exactly)."""
-    sym, dyn, n = d.sym, d.dyn, d.spec.n
-    variables = [*sym.q, *sym.qd, *sym.qdd]
+    where M qdd + C qd + G + F differs from a formulation of tau: the Lagrangian closed form (when
+    grouped) and every recursive Newton-Euler program, an independent derivation of the same torque.
+
+    M's symmetry is structural (the same expression). The identities are checked at `points`
+    random points (derive/probe.py): in exact arithmetic modulo the prime 2^61 - 1 on the torus
+    cos^2 + sin^2 = 1 when the closed forms hold exact numbers only (a randomized proof, by the
+    Schwartz-Zippel lemma a false pass has probability below 1e-15 per point), else in floats at
+    random real points with a tolerance of 1e-9 of the size of M (a strong test; round-off terms of
+    float constants remain). dM/dt comes by forward differentiation in the same arithmetic. Returns
+    which ("exact, modulo 2^61 - 1, 2 random points" or "floating point, ...")."""
+    sym, dyn, n, name = d.sym, d.dyn, d.spec.n, d.spec.name
     for r in range(n):
         for c in range(r + 1, n):
-            if sp.expand(dyn.M[r, c] - dyn.M[c, r]) != 0:
-                raise DerivationError(f"{d.spec.name}: M is not symmetric at ({r + 1}, {c + 1})")
-    M, C = dyn.M, dyn.C
-    dMdt = sp.zeros(n, n)
-    for i in range(n):
-        dMdt += M.diff(sym.q[i]) * sym.qd[i]
-    S = dMdt - 2 * C
-    probe = _Probe(d)
-    for r in range(n):
-        for c in range(r, n):
-            residual = probe.residual(reduce_trig(S[r, c] + S[c, r], variables), M)
-            if residual:
-                raise DerivationError(f"{d.spec.name}: dM/dt - 2C is not skew-symmetric at ({r + 1}, {c + 1}): "
-                                      f"S + S^T = {residual:.3g} at a random state")
-    qd, qdd = sp.Matrix(sym.qd), sp.Matrix(sym.qdd)
-    diff = (M * qdd + C * qd + dyn.G + dyn.F - dyn.tau).applyfunc(sp.expand)
-    for k, e in enumerate(diff):
-        residual = probe.residual(e, M)
-        if residual:
-            raise DerivationError(f"{d.spec.name}: tau_{k + 1} differs from (M qdd + C qd + G + F)_{k + 1} "
-                                  f"by {residual:.3g} at a random state")
+            if dyn.M[r, c] != dyn.M[c, r] and sp.expand(dyn.M[r, c] - dyn.M[c, r]) != 0:
+                raise DerivationError(f"{name}: M is not symmetric at ({r + 1}, {c + 1})")
+    closed = [*dyn.M, *dyn.C, *dyn.G, *dyn.F] + ([*dyn.tau] if dyn.tau is not None else [])
+    pts, exact = probe.points(sym, closed, defs=dyn.groups.order, count=points)
+    how = (f"exact, modulo 2^61 - 1, {points} random points" if exact
+           else f"floating point, {points} random points, relative 1e-9")
+    for k, pt in enumerate(pts):
+        M = [[pt.value(dyn.M[r, c]) for c in range(n)] for r in range(n)]
+        scale = 1.0 if exact else 1.0 + max(abs(x) for row in M for x in row)
 
+        def differ(a, b):
+            return (a - b) % probe.P != 0 if exact else abs(a - b) > 1e-9 * scale
 
-class _Probe:
-    """Decides whether an expression that should vanish does. Exactly zero is the rule; a robot
-    with float constants (a twist of 0.3 rad) leaves round-off terms, accepted when they are
-    below 1e-9 of the size of M at random states."""
+        def show(a, b):
+            return "differs at a random point (exact arithmetic)" if exact else f"differs by {abs(a - b):.3g}"
 
-    def __init__(self, d: Derivation, samples: int = 3, seed: int = 0):
-        import random
-
-        rng = random.Random(seed)
-        sym = d.sym
-        free = [*sym.q, *sym.qd, *sym.qdd, *sym.params, *sym.consts]
-        self.points = []
-        for _ in range(samples):
-            pt = {s: sp.Float(rng.uniform(0.5, 1.5)) for s in free}
-            pt.update({k: e.xreplace(pt) for k, e in d.dyn.groups.order})  # groups are functions of p
-            self.points.append(pt)
-
-    def residual(self, e: sp.Expr, M: sp.Matrix) -> float:
-        if e == 0:
-            return 0.0
-        if getattr(self, "_scales", None) is None or self._scaled is not M:
-            self._scaled = M  # the size of M at each point, computed once
-            self._scales = [1.0 + max(abs(float(x.xreplace(pt))) for x in M) for pt in self.points]
-        worst = 0.0
-        for pt, scale in zip(self.points, self._scales):
-            worst = max(worst, abs(float(e.xreplace(pt))) / scale)
-        return worst if worst > 1e-9 else 0.0
+        dM = [[pt.dual(dyn.M[r, c])[1] for c in range(n)] for r in range(n)]
+        C = [[pt.value(dyn.C[r, c]) for c in range(n)] for r in range(n)]
+        for r in range(n):
+            for c in range(r, n):
+                s_rc = pt.add(dM[r][c], pt.mul(pt.number(sp.Integer(-2)), C[r][c]))
+                s_cr = pt.add(dM[c][r], pt.mul(pt.number(sp.Integer(-2)), C[c][r]))
+                if differ(pt.add(s_rc, s_cr), pt.zero):
+                    raise DerivationError(f"{name}: dM/dt - 2C is not skew-symmetric at ({r + 1}, {c + 1}): S + S^T "
+                                          + show(pt.add(s_rc, s_cr), pt.zero))
+        qd = [pt.vals[s] for s in sym.qd]
+        qdd = [pt.vals[s] for s in sym.qdd]
+        lhs = []
+        for r in range(n):
+            v = pt.add(pt.value(dyn.G[r]), pt.value(dyn.F[r]))
+            for c in range(n):
+                v = pt.add(v, pt.add(pt.mul(M[r][c], qdd[c]), pt.mul(C[r][c], qd[c])))
+            lhs.append(v)
+        forms = {f"newton_euler_{form}": prog for form, prog in d.programs.items()}
+        if dyn.tau is not None:
+            forms["lagrangian"] = None
+        for label, prog in forms.items():
+            if prog is None:
+                got = [pt.value(e) for e in dyn.tau]
+            else:
+                local = pt.fork()
+                for s, e in prog.assignments:
+                    local.define(s, e)
+                got = [local.value(e) for e in prog.outputs]
+            for r in range(n):
+                if differ(got[r], lhs[r]):
+                    raise DerivationError(f"{name}: tau_{r + 1} of the {label.replace('_', ' ')} formulation differs "
+                                          f"from (M qdd + C qd + G + F)_{r + 1}: " + show(got[r], lhs[r]))
+    return how
 
 
 def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int = 0) -> None:
@@ -345,26 +434,27 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     for gone in remove_leftovers(target):
         progress(f"removed {gone}, left behind by a run that was stopped")
     t_write = time.perf_counter()
+    st = _Stages(progress).start()
     tmp = _make_temporary(target)
     try:
         src = module_source(d, command)
         (tmp / f"{spec.name}.py").write_text(src)
         (tmp / "robot.toml").write_bytes(d.robot_text)
-        progress("python module written")
+        st.mark("python_module", "python module written")
         mod = _import_file(tmp / f"{spec.name}.py", f"_scara_sym_gen_{spec.name}")
         num = mod.functions()
         par = mod.parametric_functions()
         check_functions(spec, num)
-        progress("Functions built and checked: M positive definite, forward dynamics inverts inverse dynamics")
+        st.mark("functions_checked", "Functions built and checked: M positive definite, forward dynamics inverts inverse dynamics")
         allf = {**num, **{k + "_p": v for k, v in par.items()}}
         write_c(allf, tmp, spec.name, header)
-        progress("C source and header written")
+        st.mark("c_source", "C source and header written")
         from .c_writer import write_embedded_c
 
         embedded = write_embedded_c(num, tmp, spec.name, header, spec)
-        progress("embedded C, self-test and test vectors written")
+        st.mark("embedded_c", "embedded C, self-test and test vectors written")
         (tmp / "equations.md").write_text(equations_markdown(d, command))
-        progress("equations written")
+        st.mark("equations", "equations written")
         manifest = {
             "generated_by": f"scara-sym {VERSION}",
             "regenerate": command,
@@ -379,9 +469,11 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
             "instructions": {k: int(f.n_instructions()) for k, f in num.items()},
             "instructions_parametric": {k: int(f.n_instructions()) for k, f in par.items()},
             "parameter_groups": len(d.dyn.groups.order),
+            "formulation": d.formulation,
             "embedded_c": embedded,
             "derivation_seconds": round(d.seconds, 3),  # the symbolic stages
             "total_seconds": round(d.seconds + time.perf_counter() - t_write, 3),  # with the writers
+            "stage_seconds": {**d.stages, **st.seconds},  # each stage's time, derivation then writers
         }
         for fn in sorted(p.name for p in tmp.iterdir()):
             manifest["files"][fn] = hashlib.sha256((tmp / fn).read_bytes()).hexdigest()

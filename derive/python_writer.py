@@ -159,9 +159,10 @@ class Builder:
     """One quantity's closed form: inputs used, CSE'd assignments, output entries."""
 
     def __init__(self, name: str, doc: str, inputs: list[str], outputs: list[tuple[str, sp.Matrix]],
-                 collect: bool = True):
+                 collect: bool = True, program=()):
         self.name, self.doc, self.inputs, self.outputs = name, doc, inputs, outputs
         self.collect = collect  # group by trigonometric factors (pays for polynomial closed forms, not for IK)
+        self.program = list(program)  # assignments (symbol, expr) written before the outputs (derive/rne.py)
 
 
 def signatures_source(table, n: int) -> str:
@@ -193,6 +194,7 @@ def builder_source(b: Builder, printer: CasadiPrinter, unpack: dict[str, list[sp
                 e = mat[r, c]
                 flat.append(_collect_trig(e) if collect and b.collect else e)
     repl, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), order="canonical")
+    repl = [*b.program, *repl]  # a straight-line program's assignments come first
     used: set[sp.Symbol] = set()
     for _, e in repl:
         used |= e.free_symbols

@@ -131,9 +131,19 @@ def _wrench_com(rec, sym, i, w, wd, a):
     return f, n
 
 
+#: the ways a link's own wrench is written (`derive_rne(form=...)`): through its centre of mass, or
+#: through its first moment and its inertia about the frame's origin; which is smaller depends on the
+#: robot's numbers (zeros fold away), so the derivation counts both
+FORMS = ("com", "origin")
+
+
 def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Program:
     """The recursive Newton-Euler program of tau(q, qd, qdd) for `kin`'s robot (module docstring):
-    rigid-body torque plus the rotor term G^2 Jm qdd and `friction` (the F of derive/dynamics.py)."""
+    rigid-body torque plus the rotor term G^2 Jm qdd and `friction` (the F of derive/dynamics.py).
+    form: "com" (each link's wrench through its centre of mass: a_c, f = m a_c, n = I_c w' + w x I_c w
+    + r x f) or "origin" (through h = m r and I_o, no a_c)."""
+    if form not in FORMS:
+        raise ValueError(f"derive_rne: form {form!r}, expected one of {FORMS}")
     sym, spec, n = kin.sym, kin.spec, kin.sym.n
     rec = _Recorder()
 
@@ -196,5 +206,5 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
     out = []
     for i in range(n):
         rotor = sym.link(i, "G") ** 2 * sym.link(i, "Jm") * sym.qdd[i]
-        out.append(rec.let(tau[i] + rotor) + friction[i] if friction is not None else rec.let(tau[i] + rotor))
+        out.append(rec.let(tau[i] + rotor) + sp.expand(friction[i]))  # expanded: |G| Tc folds into one number
     return Program(assignments=rec.assignments, outputs=sp.Matrix(out))
