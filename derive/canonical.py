@@ -10,6 +10,8 @@ the numbers are in.
 """
 from __future__ import annotations
 
+from functools import cmp_to_key
+
 import sympy as sp
 
 
@@ -28,6 +30,38 @@ def reduce_trig(e: sp.Expr, variables) -> sp.Expr:
     params = sorted(free - set(plain) - in_args, key=lambda x: x.name)
     tr = TrigRing([e], plain, params)
     return tr.to_expr(tr.from_expr(e))
+
+
+_SORT_KEY = cmp_to_key(sp.Basic.compare)  # the order sympy keeps the arguments of a sum or product in
+
+
+def _term(coeff, factors: tuple) -> sp.Expr:
+    """coeff * prod(factors) as sympy's Mul would build it, without its general flattening: `coeff` is
+    (expression, its number, its other factors: parameters or a group), `factors` the powers of
+    distinct generators of a monomial, so no two factors share a base and nothing combines; the
+    factors are put in sympy's canonical order, the number first (the same expression, built in a
+    fraction of the time)."""
+    expr, num, rest = coeff
+    if not factors:
+        return expr
+    args = sorted([*rest, *factors], key=_SORT_KEY)
+    if num != 1:
+        args.insert(0, num)
+    return args[0] if len(args) == 1 else sp.Mul._from_args(args)
+
+
+def _sum(terms: list) -> sp.Expr:
+    """The sum of terms with pairwise different non-numeric parts (distinct monomials) as sympy's Add
+    would build it: a number first, the other terms in canonical order, nothing to combine."""
+    terms = [t for t in terms if t != 0]
+    if len(terms) < 2:
+        return terms[0] if terms else sp.Integer(0)
+    nums = [t for t in terms if t.is_Number]
+    rest = sorted((t for t in terms if not t.is_Number), key=_SORT_KEY)
+    if len(nums) > 1:
+        return sp.Add(*terms)
+    args = nums + rest if nums else rest
+    return sp.Add._from_args(args)
 
 
 class ParameterGroups:
@@ -61,9 +95,11 @@ class ParameterGroups:
             if not c:
                 continue
             if c not in memo:
-                memo[c] = self.name(c.as_expr())
-            terms.append(memo[c] * tr.monomial(k))
-        return sp.Add(*terms)
+                coeff = self.name(c.as_expr())
+                num, rest = coeff.as_coeff_Mul()
+                memo[c] = (coeff, num, [] if rest == 1 else list(sp.Mul.make_args(rest)))
+            terms.append(_term(memo[c], tr.monomial_factors(k)))
+        return _sum(terms)
 
     def substitution(self) -> dict[sp.Symbol, sp.Expr]:
         return {s: e for s, e in self.order}
@@ -136,7 +172,14 @@ class TrigRing:
 
     def monomial(self, exps) -> sp.Expr:
         """prod_k gens[k]^exps[k]."""
-        return sp.Mul(*[g ** k for g, k in zip(self.gens, exps) if k])
+        return sp.Mul(*self.monomial_factors(exps))
+
+    def monomial_factors(self, exps) -> tuple:
+        """The factors gens[k]^exps[k] of a monomial (memoised: monomials recur across the entries)."""
+        memo = self.__dict__.setdefault("_factors", {})
+        if exps not in memo:
+            memo[exps] = tuple(g ** k for g, k in zip(self.gens, exps) if k)
+        return memo[exps]
 
     # -- arithmetic ----------------------------------------------------------------------------
     def reduce(self, d: dict) -> dict:

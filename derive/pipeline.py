@@ -49,7 +49,7 @@ from .python_writer import (Builder, CasadiPrinter, builder_source, header_text,
                             safe_name, signatures_source)
 
 #: manifest fields that depend on the run, not on the input (left out of byte comparisons)
-VOLATILE_FIELDS = ("derivation_seconds", "total_seconds", "stage_seconds")
+VOLATILE_FIELDS = ("derivation_seconds", "total_seconds", "stage_seconds", "stage_cpu_seconds")
 
 
 @dataclass
@@ -67,6 +67,7 @@ class Derivation:
     formulation: dict = field(default_factory=dict)
     #: seconds per stage, in order (progress output and manifest)
     stages: dict = field(default_factory=dict)
+    stages_cpu: dict = field(default_factory=dict)  # the same in CPU seconds of this process
 
     @property
     def torque_program(self) -> Program | None:
@@ -142,18 +143,21 @@ class _Stages:
             ("parameters grouped", "grouping"), ("inverse dynamics:", "formulation"))
 
     def __init__(self, progress):
-        self.progress, self.seconds, self.t = progress, {}, time.perf_counter()
+        self.progress, self.seconds, self.cpu = progress, {}, {}
+        self.start()
 
     def mark(self, key: str | None, msg: str) -> None:
-        now = time.perf_counter()
+        now, cpu = time.perf_counter(), time.process_time()
         if key is None:
             key = next((k for prefix, k in self.KEYS if msg.startswith(prefix)), "other")
         self.seconds[key] = round(self.seconds.get(key, 0.0) + now - self.t, 3)
-        self.t = now
-        self.progress(f"{msg} ({now - self._start:.2f} s)" if hasattr(self, "_start") else msg)
+        self.cpu[key] = round(self.cpu.get(key, 0.0) + cpu - self.c, 3)
+        self.t, self.c = now, cpu
+        self.progress(f"{msg} ({now - self._start:.2f} s, cpu {cpu - self._cpu:.2f} s)")
 
     def start(self) -> "_Stages":
         self._start = self.t = time.perf_counter()
+        self._cpu = self.c = time.process_time()
         return self
 
 
@@ -163,7 +167,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     t0 = time.perf_counter()
     if robot_text is None:
         robot_text = Path(spec.source).read_bytes()
-    st = _Stages(progress).start()
+    st = _Stages(progress)
     progress(f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention} D-H")
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
@@ -206,7 +210,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
         st.mark("checks", f"checks passed ({how}): M symmetric, dM/dt - 2C skew-symmetric, "
                 "tau = M qdd + C qd + G + F for every formulation")
     d.seconds = time.perf_counter() - t0
-    d.stages = dict(st.seconds)
+    d.stages, d.stages_cpu = dict(st.seconds), dict(st.cpu)
     return d
 
 
@@ -434,7 +438,7 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     for gone in remove_leftovers(target):
         progress(f"removed {gone}, left behind by a run that was stopped")
     t_write = time.perf_counter()
-    st = _Stages(progress).start()
+    st = _Stages(progress)
     tmp = _make_temporary(target)
     try:
         src = module_source(d, command)
@@ -474,6 +478,7 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
             "derivation_seconds": round(d.seconds, 3),  # the symbolic stages
             "total_seconds": round(d.seconds + time.perf_counter() - t_write, 3),  # with the writers
             "stage_seconds": {**d.stages, **st.seconds},  # each stage's time, derivation then writers
+            "stage_cpu_seconds": {**d.stages_cpu, **st.cpu},  # the same in CPU time (other work on the machine aside)
         }
         for fn in sorted(p.name for p in tmp.iterdir()):
             manifest["files"][fn] = hashlib.sha256((tmp / fn).read_bytes()).hexdigest()
