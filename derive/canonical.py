@@ -64,6 +64,38 @@ def _sum(terms: list) -> sp.Expr:
     return sp.Add._from_args(args)
 
 
+def collect_trig(e: sp.Expr) -> sp.Expr:
+    """The terms of an expanded sum grouped by their trigonometric factor, sum_m trig_m * (sum of its
+    coefficients), so each trig monomial is multiplied once: the same expression as
+    sp.Add(*[trig_m * sp.Add(*coefficients_m)]) in the order of sp.default_sort_key of trig_m, built
+    from the canonically ordered arguments without re-flattening (every term of an expanded
+    polynomial is a number times distinct factors, so a sub-list of its arguments is canonical too)."""
+    if not e.atoms(sp.sin, sp.cos):
+        return e
+    groups: dict = {}
+    for term in sp.Add.make_args(e):
+        trig, rest = [], []
+        for f in sp.Mul.make_args(term):
+            (trig if isinstance(f.as_base_exp()[0], (sp.sin, sp.cos)) else rest).append(f)
+        key = trig[0] if len(trig) == 1 else sp.Mul._from_args(trig) if trig else sp.Integer(1)
+        groups.setdefault(key, []).append((term, rest))
+    out = []
+    for key, items in sorted(groups.items(), key=lambda kv: sp.default_sort_key(kv[0])):
+        if len(items) == 1:  # trig * (one coefficient) is the term itself
+            term, _ = items[0]
+            out.append(term)
+            continue
+        coeffs = [r[0] if len(r) == 1 else sp.Mul._from_args(r) if r else sp.Integer(1) for _, r in items]
+        inner = _sum(coeffs)
+        if key == 1:
+            out.extend(sp.Add.make_args(inner))
+        elif inner.is_Add:
+            out.append(sp.Mul._from_args(sorted([*sp.Mul.make_args(key), inner], key=_SORT_KEY)))
+        else:
+            out.append(key * inner)
+    return _sum(out)
+
+
 class ParameterGroups:
     """Names compound parameter coefficients once: k_j = (polynomial in parameters)."""
 

@@ -23,6 +23,7 @@ from sympy.printing.str import StrPrinter
 
 from scara_sym.errors import DerivationError
 
+from .canonical import collect_trig
 from .dynamics import StepNeg, StepPos
 
 HEADER = '''\
@@ -140,19 +141,8 @@ class CasadiPrinter(StrPrinter):
         return f"{self.parenthesize(b, 100)}**{self._print(e)}"
 
 
-def _collect_trig(e: sp.Expr) -> sp.Expr:
-    """Terms grouped by their trigonometric factor, in one pass over the (already expanded) sum:
-    sum_m trig_m * (sum of its coefficients), so each trig monomial is multiplied once."""
-    if not e.atoms(sp.sin, sp.cos):
-        return e
-    groups: dict = {}
-    for term in sp.Add.make_args(e):
-        trig, rest = [], []
-        for f in sp.Mul.make_args(term):
-            (trig if isinstance(f.as_base_exp()[0], (sp.sin, sp.cos)) else rest).append(f)
-        key = sp.Mul(*trig)
-        groups.setdefault(key, []).append(sp.Mul(*rest))
-    return sp.Add(*[k * sp.Add(*v) for k, v in sorted(groups.items(), key=lambda kv: sp.default_sort_key(kv[0]))])
+#: terms grouped by their trigonometric factor, so each trig monomial is multiplied once (derive/canonical.py)
+_collect_trig = collect_trig
 
 
 class Builder:
