@@ -330,8 +330,11 @@ def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int 
 # writers
 
 
-def module_source(d: Derivation, command: str) -> str:
+def module_source(d: Derivation, command: str, sources: dict | None = None) -> str:
+    """The generated module's text; `sources`: builder sources already made (name -> text, by
+    `builder_text`, e.g. in worker processes), the others are made here."""
     spec, sym = d.spec, d.sym
+    sources = sources or {}
     names = {s: s.name for s in sym.params}
     printer = CasadiPrinter(names)
     param_index = {s: i for i, s in enumerate(sym.params)}
@@ -362,11 +365,53 @@ def module_source(d: Derivation, command: str) -> str:
     out.append(ik_geometry_source(d))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
-        out.append("\n\n" + builder_source(b, printer, unpack, param_index, group_index))
+        text = sources[b.name] if b.name in sources else builder_source(b, printer, unpack, param_index, group_index)
+        out.append("\n\n" + text)
     out.append(RUNTIME_HELPERS)
     out.append(signatures_source(quantities.rows(closed_form_ik=d.ik is not None), spec.n))
     out.append(RUNTIME_FACTORY)
     return "".join(out)
+
+
+def builder_text(d: Derivation, name: str) -> str:
+    """The source of one builder of the generated module (as module_source writes it)."""
+    sym = d.sym
+    b = next(b for b in d.builders if b.name == name)
+    unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
+                          {s: i for i, s in enumerate(sym.params)},
+                          {s: i for i, (s, _) in enumerate(d.dyn.groups.order)})
+
+
+# -- writer work in worker processes ------------------------------------------------------------
+# The largest builders (sympy's CSE of C and M) and equations.md are independent pieces of text: on
+# a machine with more than one core they are made by forked worker processes (which inherit the
+# derivation: nothing big is pickled) while this process writes the rest. Same text either way.
+
+#: builders made in a worker when the derivation is large enough to pay for it
+_WORKER_BUILDERS = ("coriolis", "mass_matrix", "kinetic_energy", "inverse_dynamics")
+_JOB: list = []  # the derivation and command the forked workers read
+
+
+def _job_builder(name: str) -> str:
+    return builder_text(_JOB[0], name)
+
+
+def _job_equations() -> str:
+    return equations_markdown(_JOB[0], _JOB[1])
+
+
+def _worker_pool(d: Derivation):
+    """A pool of two forked workers for a derivation of five or more joints on a machine with two
+    or more cores (None otherwise: the writers run here). SCARA_SYM_WORKERS=0 switches them off."""
+    import multiprocessing
+
+    if (d.spec.n < 5 or (os.cpu_count() or 1) < 2 or os.environ.get("SCARA_SYM_WORKERS", "") == "0"
+            or "fork" not in multiprocessing.get_all_start_methods()):
+        return None
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork"))
 
 
 def ik_geometry_source(d: Derivation) -> str:
@@ -440,8 +485,16 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     t_write = time.perf_counter()
     st = _Stages(progress)
     tmp = _make_temporary(target)
+    pool = _worker_pool(d)
     try:
-        src = module_source(d, command)
+        jobs = {}
+        if pool is not None:
+            _JOB[:] = [d, command]
+            jobs["equations"] = pool.submit(_job_equations)
+            heavy = [b.name for b in d.builders if b.name in _WORKER_BUILDERS and not b.program]
+            jobs.update({name: pool.submit(_job_builder, name) for name in heavy})
+        sources = {name: job.result() for name, job in jobs.items() if name != "equations"}
+        src = module_source(d, command, sources)
         (tmp / f"{spec.name}.py").write_text(src)
         (tmp / "robot.toml").write_bytes(d.robot_text)
         st.mark("python_module", "python module written")
@@ -457,7 +510,8 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
 
         embedded = write_embedded_c(num, tmp, spec.name, header, spec)
         st.mark("embedded_c", "embedded C, self-test and test vectors written")
-        (tmp / "equations.md").write_text(equations_markdown(d, command))
+        equations = jobs["equations"].result() if "equations" in jobs else equations_markdown(d, command)
+        (tmp / "equations.md").write_text(equations)
         st.mark("equations", "equations written")
         manifest = {
             "generated_by": f"scara-sym {VERSION}",
@@ -494,6 +548,10 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+            _JOB.clear()
 
 
 # ---------------------------------------------------------------------------------------------
