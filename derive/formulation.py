@@ -41,6 +41,11 @@ def _helpers_namespace(sym):
 def builder_count(source: str, name: str, inputs: list[str], spec, sym, groups=()) -> int:
     """CasADi instructions of a builder's source (python_writer.builder_source) with the robot file's
     numbers folded in, as the generated module's `functions()` builds it."""
+    return int(builder_function(source, name, inputs, spec, sym, groups).n_instructions())
+
+
+def builder_function(source: str, name: str, inputs: list[str], spec, sym, groups=()):
+    """The casadi.Function of a builder's source with the robot file's numbers folded in."""
     import casadi as ca
 
     ns = _helpers_namespace(sym)
@@ -51,7 +56,7 @@ def builder_count(source: str, name: str, inputs: list[str], spec, sym, groups=(
     exec(source, ns)
     args = {"q": ca.SX.sym("q", spec.n), "qd": ca.SX.sym("qd", spec.n), "qdd": ca.SX.sym("qdd", spec.n)}
     outs = ns["_" + name](*[args[i] for i in inputs], p, k)
-    return int(ca.Function(name, [args[i] for i in inputs], outs, {"cse": True}).n_instructions())
+    return ca.Function(name, [args[i] for i in inputs], outs, {"cse": True})
 
 
 def to_sx(e: sp.Expr, env: dict):

@@ -179,7 +179,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     choice: dict = {}
 
     def decide(tr, tau, F):
-        counts = {f"newton_euler_{form}": formulation.builder_count(_program_source(sym, form, p), "inverse_dynamics",
+        counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p), "inverse_dynamics",
                                                                      ["q", "qd", "qdd"], spec, sym)
                   for form, p in programs.items()}
         counts["lagrangian_estimate"] = formulation.ring_count(spec, sym, tr, tau, F)
@@ -214,7 +214,8 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     return d
 
 
-def _program_source(sym, form: str, program: Program) -> str:
+def program_source(sym, program: Program) -> str:
+    """The builder source of a Newton-Euler program of the inverse dynamics (as the module writes it)."""
     b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", program.outputs)], collect=False,
                 program=program.assignments)
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},

@@ -1,0 +1,137 @@
+"""The recursive Newton-Euler programs (derive/rne.py), the choice of formulation
+(derive/formulation.py) and the identity checks at random points (derive/probe.py).
+
+* Each Newton-Euler program (both ways of writing a link's wrench), compiled from the builder source
+  the module writer would emit, against Pinocchio's rnea (plus our rotor and friction terms) on the
+  small robots of tests/robots (revolute and prismatic joints, both D-H conventions, a float twist,
+  a base transform) and the tutorial's SCARA, 1e-12.
+* The modular probe: trigonometric identities hold exactly, a false one fails; a program with one
+  Coriolis term dropped, or a Lagrangian C with one entry changed, is refused by check_derivation.
+* The tutorial SCARA keeps its Lagrangian inverse dynamics (the manifest records the counts).
+sympy and casadi only; no generated code is written.
+"""
+from __future__ import annotations
+
+import functools
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import scara_sym
+from scara_sym.derive import formulation, pipeline, probe
+from scara_sym.derive.dynamics import friction
+from scara_sym.derive.kinematics import derive_kinematics, make_symbols
+from scara_sym.derive.rne import FORMS, Program, derive_rne
+from scara_sym.errors import DerivationError
+from scara_sym.spec import read_robot
+
+pin_ref = pytest.importorskip("pinocchio_ref", reason="Pinocchio (pip install pin) is the independent reference")
+
+ROBOTS = Path(__file__).parent / "robots"
+SHIPPED = Path(scara_sym.__file__).resolve().parent / "robots"
+SMALL = sorted(ROBOTS.glob("*.toml")) + [SHIPPED / "scara_tutorial.toml"]  # R and P joints, both conventions
+
+
+@functools.lru_cache(maxsize=None)
+def _derived(path: Path):
+    return pipeline.derive(read_robot(path), progress=lambda msg: None)
+
+
+@functools.lru_cache(maxsize=None)
+def _programs(path: Path):
+    """(spec, symbols, {form: program}): stage 1 and the Newton-Euler programs only."""
+    spec = read_robot(path)
+    sym = make_symbols(spec)
+    kin = derive_kinematics(spec, sym)
+    return spec, sym, {form: derive_rne(kin, friction(sym), form) for form in FORMS}
+
+
+@pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
+@pytest.mark.parametrize("form", FORMS)
+def test_program_against_pinocchio_rnea(path, form):
+    spec, sym, programs = _programs(path)
+    ref = pin_ref.PinocchioRef(spec)
+    src = pipeline.program_source(sym, programs[form])
+    f = formulation.builder_function(src, "inverse_dynamics", ["q", "qd", "qdd"], spec, sym)
+    rng = np.random.default_rng(7)
+    lo, hi = np.array([j.qlim for j in spec.joints]).T
+    worst = 0.0
+    for _ in range(30):
+        q, qd, qdd = rng.uniform(lo, hi), rng.standard_normal(spec.n), rng.standard_normal(spec.n)
+        got = np.array(f(q, qd, qdd)).ravel()
+        want = ref.inverse_dynamics(q, qd, qdd)
+        err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
+        worst = max(worst, err)
+    assert worst <= 1e-12, f"{spec.name} ({form}): Newton-Euler tau differs from Pinocchio's by {worst:.3g}"
+
+
+def test_the_tutorial_scara_keeps_its_lagrangian_inverse_dynamics():
+    d = _derived(SHIPPED / "scara_tutorial.toml")
+    counts = d.formulation["instructions"]
+    assert d.formulation["inverse_dynamics"] == "lagrangian" and d.torque_program is None
+    assert counts["lagrangian"] < min(counts[f"newton_euler_{f}"] for f in FORMS)
+    committed = scara_sym.load().manifest  # the committed generated/ folder
+    assert committed["formulation"] == d.formulation
+    assert committed["instructions"]["inverse_dynamics"] == counts["lagrangian"]
+
+
+# ---------------------------------------------------------------------------------------------
+# the probe
+
+def test_probe_identities_exact():
+    spec, sym, _ = _programs(ROBOTS / "planar2r.toml")
+    q1, q2 = sym.q[:2]
+    pt = probe.ModularPoint(sym, random.Random(1))
+    assert pt.value(sp.sin(q1) ** 2 + sp.cos(q1) ** 2) == 1
+    lhs = pt.value(sp.sin(q1 + q2))
+    assert lhs == pt.value(sp.expand(sp.sin(q1) * sp.cos(q2) + sp.cos(q1) * sp.sin(q2)))
+    assert pt.value(sp.cos(q1 + sp.pi / 2)) == pt.value(-sp.sin(q1))
+    assert pt.value(sp.cos(2 * q1)) == pt.value(2 * sp.cos(q1) ** 2 - 1)
+    assert pt.value(sp.sin(q1 + q2)) != pt.value(sp.sin(q1) * sp.cos(q2))  # a false identity fails
+    # d/dt sin(q1) = cos(q1) qd1, by the point's forward differentiation
+    assert pt.dual(sp.sin(q1))[1] == pt.value(sp.cos(q1) * sym.qd[0])
+    assert spec.n == 2
+
+
+def test_probe_falls_back_to_floats_for_inexact_numbers():
+    spec, sym, programs = _programs(ROBOTS / "twisted_arm.toml")
+    outputs = [*programs["com"].outputs]
+    pts, exact = probe.points(sym, outputs, defs=programs["com"].assignments)
+    has_float = any(e.atoms(sp.Float) for _, e in programs["com"].assignments)
+    assert has_float and not exact and isinstance(pts[0], probe.FloatPoint)
+    _, sym2, programs2 = _programs(ROBOTS / "planar2r.toml")
+    assert probe.points(sym2, [*programs2["com"].outputs], defs=programs2["com"].assignments)[1]
+
+
+def _copy(d, **changes):
+    from dataclasses import replace
+
+    return replace(d, **changes)
+
+
+def test_check_refuses_a_program_with_a_coriolis_term_missing():
+    d = _derived(SHIPPED / "scara_tutorial.toml")
+    prog = d.programs["com"]
+    # drop the velocity product of one assignment that carries one: a wrong centripetal term
+    k = next(i for i, (s, e) in enumerate(prog.assignments) if any(v in e.free_symbols for v in d.sym.qd)
+             and e.is_Add and len(e.args) > 1)
+    s, e = prog.assignments[k]
+    wrong = [*prog.assignments[:k], (s, e.args[0]), *prog.assignments[k + 1:]]
+    bad = _copy(d, programs={"com": Program(wrong, prog.outputs)})
+    with pytest.raises(DerivationError, match="newton euler com formulation differs"):
+        pipeline.check_derivation(bad)
+
+
+def test_check_refuses_a_wrong_coriolis_matrix():
+    from dataclasses import replace
+
+    d = _derived(SHIPPED / "scara_tutorial.toml")
+    C = d.dyn.C.copy()
+    C[0, 1] = C[0, 1] + d.sym.qd[0] * sp.sin(d.sym.q[1])
+    bad = _copy(d, dyn=replace(d.dyn, C=C))
+    with pytest.raises(DerivationError, match="skew-symmetric|differs"):
+        pipeline.check_derivation(bad)
+    pipeline.check_derivation(d)  # and the real one passes
