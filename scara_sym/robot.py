@@ -23,6 +23,7 @@ import numpy as np
 from ._calls import FastFunction
 from .compiled import select_backend
 from .derive import quantities  # the table of quantities (plain Python, no sympy)
+from .function_cache import cached_functions, cached_module_code
 from .errors import GeneratedCodeError, InputError, RobotFileError, ScaraSymError
 from .spec import LINK_PARAMS, PARAM_RULES, RobotSpec, inertia_problem, parse_robot
 
@@ -48,7 +49,7 @@ def _import_module(path: Path, sha: str) -> types.ModuleType:
     if spec is None or spec.loader is None:
         raise GeneratedCodeError(f"{path}: cannot import the generated module")
     mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    exec(cached_module_code(path, path.read_bytes()), mod.__dict__)  # compiled once (scara_sym.function_cache)
     sys.modules[name] = mod
     return mod
 
@@ -129,7 +130,7 @@ class Robot:
         self.params = p
         self.params.setflags(write=False)
         self.label = label
-        self.functions = module.functions(p)
+        self.functions = cached_functions(module, p)  # serialized in the user cache (scara_sym.function_cache)
         self._parametric = None
         self._ik_solver = None  # the closed-form IK, built on first use
         # backend: "auto" | "compiled" | "interpreted" (None: $SCARA_SYM_BACKEND, else "auto"); see compiled.py
@@ -423,23 +424,38 @@ class Robot:
         return self.closed_form_ik.reachable(points)
 
 
+def _dist_version(dist: str) -> str:
+    """An installed distribution's version ("-" if none), without importing it; importlib.metadata only
+    when the package's own version file is not where sympy and casadi keep it (it costs ~0.1 s to import)."""
+    import importlib.util
+    import re
+
+    found = importlib.util.find_spec(dist)
+    for name in ("release.py", "_version.py", "__init__.py"):
+        if found is None or not found.submodule_search_locations:
+            break
+        f = Path(next(iter(found.submodule_search_locations))) / name
+        m = re.search(r"^__version__\s*=\s*['\"]([^'\"]+)['\"]", f.read_text(errors="replace"), re.M) if f.is_file() else None
+        if m:
+            return m.group(1)
+    from importlib import metadata
+
+    try:
+        return metadata.version(dist)
+    except metadata.PackageNotFoundError:
+        return "-"
+
+
 def toolkit_fingerprint() -> str:
     """sha256 of what decides the generated code besides the robot file: scara-sym's version, the
     source of its derivation (derive/*.py) and of the model it reads (scara_sym/spec.py, errors.py,
     version.py), the sympy and casadi versions, the Python version. A cached derivation made by
     another toolkit is never loaded: it has another key."""
-    from importlib import metadata
-
     from . import derive as derive_pkg
     from .version import VERSION
 
     h = hashlib.sha256()
-    versions = []
-    for dist in ("sympy", "casadi"):
-        try:
-            versions.append(f"{dist} {metadata.version(dist)}")
-        except metadata.PackageNotFoundError:
-            versions.append(f"{dist} -")
+    versions = [f"{dist} {_dist_version(dist)}" for dist in ("sympy", "casadi")]
     h.update("\n".join([f"scara-sym {VERSION}", *versions, sys.version.split()[0]]).encode())
     here = Path(__file__).resolve().parent
     sources = [*sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")),
@@ -453,15 +469,15 @@ def _derive_cached(path: Path, progress) -> Path:
     """A robot file's generated folder in the user cache, derived on first use, keyed by the file's
     content and the toolkit's fingerprint (a derivation by another version of the derivation code,
     sympy or casadi is not reused)."""
-    from .derive.pipeline import derive, write_generated
-    from .derive.python_writer import regenerate_command
-
     raw = path.read_bytes()
     spec = parse_robot(raw, source=str(path))
     key = hashlib.sha256(hashlib.sha256(raw).digest() + toolkit_fingerprint().encode()).hexdigest()
     root = Path(os.environ.get("SCARA_SYM_CACHE", Path.home() / ".cache" / "scara_sym"))
     folder = root / f"{spec.name}-{key[:16]}"
     if not (folder / "manifest.json").is_file():
+        from .derive.pipeline import derive, write_generated  # sympy: only when there is something to derive
+        from .derive.python_writer import regenerate_command
+
         d = derive(spec, raw, progress=progress)
         try:
             write_generated(d, folder, command=regenerate_command(path, folder), progress=progress)
