@@ -127,6 +127,18 @@ class CasadiPrinter(StrPrinter):
             out = f"ca.fmax({out}, {self._print(a)})"
         return out
 
+    #: sums longer than this are printed as parenthesised chunks: Python's compiler recurses once per
+    #: operator of a flat `a + b + ...` and gives up near a thousand (the Coriolis terms of a 7-axis arm)
+    LONG_SUM = 256
+
+    def _print_Add(self, expr, order=None):
+        args = list(expr.args)
+        if len(args) <= self.LONG_SUM:
+            return super()._print_Add(expr, order=order)
+        chunks = [args[i:i + self.LONG_SUM] for i in range(0, len(args), self.LONG_SUM)]
+        return " + ".join("(" + super(CasadiPrinter, self)._print_Add(sp.Add(*c, evaluate=False), order=order) + ")"
+                          for c in chunks)
+
     def _print_Abs(self, expr):
         return f"abs({self._print(expr.args[0])})"
 
