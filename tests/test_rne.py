@@ -135,3 +135,55 @@ def test_check_refuses_a_wrong_coriolis_matrix():
     with pytest.raises(DerivationError, match="skew-symmetric|differs"):
         pipeline.check_derivation(bad)
     pipeline.check_derivation(d)  # and the real one passes
+
+
+# ---------------------------------------------------------------------------------------------
+# the load cache (scara_sym/function_cache.py)
+
+def test_serialized_functions_are_verified(tmp_path, monkeypatch):
+    """The default robot's Functions go to <cache>/functions/<key>-<sha256>.json on first load and come
+    back from there (the same Functions); a damaged file is not used, is removed with a CacheWarning
+    and written again; a file of another entry under a self-consistent name is refused too."""
+    import casadi as ca
+
+    from scara_sym import function_cache
+    from scara_sym.compiled import CacheWarning
+
+    monkeypatch.setenv("SCARA_SYM_CACHE", str(tmp_path))
+    robot = scara_sym.load(backend="interpreted")
+    folder = function_cache.functions_folder()
+    files = sorted(folder.glob("*.json"))
+    assert len(files) == 1 and function_cache._NAME.fullmatch(files[0].name)
+    again = function_cache.cached_functions(robot.module, robot.params)
+    q = np.array([0.3, -0.2, 0.1, 0.5])
+    for name in ("fk", "mass_matrix", "inverse_dynamics"):
+        f, g = robot.functions[name], again[name]
+        assert f.n_instructions() == g.n_instructions()
+        args = [q] * f.n_in()
+        assert np.array_equal(np.array(f(*args)), np.array(g(*args))), name
+    # damaged: one byte changed
+    data = bytearray(files[0].read_bytes())
+    data[len(data) // 2] ^= 1
+    files[0].write_bytes(bytes(data))
+    with pytest.warns(CacheWarning, match="not trusted"):
+        rebuilt = function_cache.cached_functions(robot.module, robot.params)
+    assert set(rebuilt) == set(robot.functions)
+    good = sorted(folder.glob("*.json"))
+    assert len(good) == 1 and good[0].read_bytes() != bytes(data)
+    # another entry's content under this entry's key, renamed to a self-consistent checksum
+    key = function_cache._NAME.fullmatch(good[0].name)["key"]
+    import hashlib
+    import json as _json
+
+    doc = _json.loads(good[0].read_bytes())
+    doc["key"] = "0" * 64
+    forged = _json.dumps(doc).encode()
+    good[0].unlink()
+    (folder / f"{key}-{hashlib.sha256(forged).hexdigest()}.json").write_bytes(forged)
+    with pytest.warns(CacheWarning, match="another cache entry"):
+        function_cache.cached_functions(robot.module, robot.params)
+    assert isinstance(rebuilt["fk"], ca.Function)
+    # other parameters are never cached
+    before = sorted(folder.glob("*.json"))
+    robot.without_motors()
+    assert sorted(folder.glob("*.json")) == before

@@ -1,4 +1,5 @@
-"""Six-axis robots shipped as robot files: the Puma 560 and the UR20 (scara_sym/robots/).
+"""Six- and seven-axis robots shipped as robot files: the Puma 560, the UR20 and the Franka Emika Panda
+(scara_sym/robots/).
 
 Two kinds of check:
 
@@ -39,11 +40,12 @@ pin_ref = pytest.importorskip("pinocchio_ref", reason="Pinocchio (pip install pi
 PinocchioRef = pin_ref.PinocchioRef
 
 ROBOT_DIR = Path(scara_sym.__file__).resolve().parent / "robots"
-FILES = {"puma560": ROBOT_DIR / "puma560.toml", "ur20": ROBOT_DIR / "ur20.toml"}
+FILES = {"puma560": ROBOT_DIR / "puma560.toml", "ur20": ROBOT_DIR / "ur20.toml", "panda": ROBOT_DIR / "panda.toml"}
+SIX = ("puma560", "ur20")
 N_STATES = 100
 SEED = 20240612
-TOL = 1e-10
-TOL_FD = 1e-9
+TOL = 1e-12
+TOL_FD = 1e-12
 
 ENABLED = os.environ.get("SCARA_SYM_TEST_SIX_AXIS", "1") not in ("", "0")
 needs_derivation = pytest.mark.skipif(
@@ -99,7 +101,7 @@ def assert_close(actual, desired, what, tol=TOL):
 # ---------------------------------------------------------------------------------------------
 # the robot files themselves (no derivation)
 
-@pytest.mark.parametrize("name", list(FILES))
+@pytest.mark.parametrize("name", SIX)
 def test_file_reads_as_a_six_axis_arm(name):
     spec = read_robot(FILES[name])
     assert spec.name == name
@@ -141,6 +143,20 @@ def test_ur20_zero_pose():
     want = np.array([[1, 0, 0, -0.8620 - 0.7287], [0, 0, -1, -(0.2010 + 0.1543)], [0, 1, 0, 0.2363 - 0.1593],
                      [0, 0, 0, 1]])
     np.testing.assert_allclose(ref.fk(np.zeros(6)), want, atol=1e-12)
+
+
+def test_panda_file_is_franka_table():
+    """Franka's modified D-H table and the flange: at q = 0 the flange is at (0.088, 0, 0.926) m, its z
+    axis pointing down (Franka's FCI documentation); Gaz et al.'s masses."""
+    spec = read_robot(FILES["panda"])
+    assert spec.n == 7 and spec.joint_types == "RRRRRRR" and spec.convention == "modified"
+    half = np.pi / 2
+    assert [(j.alpha, j.a, j.d) for j in spec.joints] == [
+        (0.0, 0.0, 0.333), (-half, 0.0, 0.0), (half, 0.0, 0.316), (half, 0.0825, 0.0), (-half, -0.0825, 0.384),
+        (half, 0.0, 0.0), (half, 0.088, 0.0)]
+    assert [j.mass for j in spec.joints] == [4.970684, 0.646926, 3.228604, 3.587895, 1.225946, 1.666555, 0.735522]
+    want = np.array([[1, 0, 0, 0.088], [0, -1, 0, 0], [0, 0, -1, 0.926], [0, 0, 0, 1]])
+    np.testing.assert_allclose(PinocchioRef(spec).fk(np.zeros(7)), want, atol=1e-12)
 
 
 #: UR's table for the UR20 (D-H a, d; mass; centre of mass), as the file should hold it
@@ -196,7 +212,7 @@ def _derived(name):
     return robot, read_robot(FILES[name]), seconds
 
 
-CASES = [("puma560", "full"), ("puma560", "without_motors"), ("ur20", "full")]
+CASES = [("puma560", "full"), ("puma560", "without_motors"), ("ur20", "full"), ("panda", "full")]
 
 
 @pytest.fixture(scope="module", params=CASES, ids=[f"{r}-{v}" for r, v in CASES])
@@ -287,9 +303,9 @@ def test_numeric_ik_from_a_perturbed_start(name):
     iterations, worst = [], 0.0
     for trial in range(20):
         # targets well inside the limits, so the perturbed start is too
-        q_star = lo + (hi - lo) * (0.15 + 0.7 * rng.random(6))
+        q_star = lo + (hi - lo) * (0.15 + 0.7 * rng.random(robot.n))
         T = robot.fk(q_star)
-        q0 = q_star + 0.15 * rng.standard_normal(6)
+        q0 = q_star + 0.15 * rng.standard_normal(robot.n)
         res = robot.ik_numeric(T, q0, mask=[1] * 6)
         assert res.converged, f"{name} trial {trial}: {res.reason}, residual {res.residual:.3g} after {res.iterations} it"
         np.testing.assert_allclose(robot.fk(res.q), T, atol=1e-9,
@@ -298,3 +314,24 @@ def test_numeric_ik_from_a_perturbed_start(name):
         worst = max(worst, float(np.abs(robot.fk(res.q) - T).max()))
     print(f"{name}: ik_numeric converged 20/20, iterations {min(iterations)}-{max(iterations)}, "
           f"worst |fk(q) - T| {worst:.2g}")
+
+
+@pytest.mark.slow
+@needs_derivation
+@pytest.mark.parametrize("name", list(FILES))
+def test_inverse_dynamics_is_newton_euler(name):
+    """The manifest's formulation: recursive Newton-Euler for the torque at six and seven joints, chosen
+    by instruction count over the Lagrangian closed form; the Puma 560's inverse dynamics at most 700
+    CasADi instructions; the stage times recorded."""
+    robot, _, _ = _derived(name)
+    m = robot.manifest
+    form = m["formulation"]
+    assert form["inverse_dynamics"].startswith("newton_euler_"), form
+    counts = form["instructions"]
+    assert counts[form["inverse_dynamics"]] == m["instructions"]["inverse_dynamics"] == min(
+        v for k, v in counts.items() if k.startswith("newton_euler"))
+    assert counts["lagrangian_estimate"] > m["instructions"]["inverse_dynamics"]
+    if name == "puma560":
+        assert m["instructions"]["inverse_dynamics"] <= 700
+    assert {"kinematics", "coriolis", "grouping", "checks", "python_module", "equations"} <= set(m["stage_seconds"])
+    print(f"{name}: inverse dynamics {form['inverse_dynamics']}, counts {counts}; stages {m['stage_seconds']}")

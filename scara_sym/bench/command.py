@@ -35,6 +35,8 @@ def main(argv=None) -> int:
     ap.add_argument("--no-pinocchio", action="store_true", help="leave Pinocchio out even when installed")
     ap.add_argument("--no-rtb", action="store_true", help="leave roboticstoolbox-python out even when installed")
     ap.add_argument("--no-sim", action="store_true", help="leave the closed-loop simulation row out")
+    ap.add_argument("--cpp", action="store_true", help="also time Pinocchio's C++ rnea, crba and aba in a C++ loop "
+                                                       "(scara_sym.bench.cpp; built once against the pin package)")
     ap.add_argument("--verbose", "-v", action="store_true", help="print each measurement as it is taken")
     args = ap.parse_args(argv)
     if (args.points is not None and args.points < 1) or (args.repeat is not None and args.repeat < 1):
@@ -50,6 +52,8 @@ def main(argv=None) -> int:
         print(f"scara-sym bench: {e}", file=sys.stderr)
         return 2
     table = format_table(res)
+    if args.cpp:
+        table += "\n" + cpp_lines(res, args.robot, args.points or (QUICK if args.quick else FULL)["points"], progress)
     res["table"] = table
     print(table)
     rc = 0
@@ -68,3 +72,34 @@ def main(argv=None) -> int:
     if args.png:
         print(f"chart saved to {save_chart(res, args.png)}", file=sys.stderr)
     return rc
+
+
+def cpp_lines(res: dict, robot, points: int, progress) -> str:
+    """The C++ loop's figures (scara_sym.bench.cpp) against scara-sym's batches of the same run, as text;
+    kept in res["cpp"]."""
+    import scara_sym
+
+    from .cpp import cpp_loop
+    from .pinocchio_model import build_model
+
+    try:
+        import pinocchio as pin
+    except ImportError:
+        res["cpp"] = {"why": "Pinocchio is not installed (pip install pin)"}
+        return "pinocchio C++ loop: not measured: " + res["cpp"]["why"]
+    r = scara_sym.load(robot) if not hasattr(robot, "spec") else robot
+    got = cpp_loop(build_model(r.spec, pin).model, points=points, progress=progress)
+    res["cpp"] = got
+    if "why" in got:
+        return f"pinocchio C++ loop: not measured: {got['why']}"
+    ours = {row["quantity"]: row["scara_sym_us"] for row in res["rows"] if row["kind"] == "batch"}
+    lines = [f"pinocchio C++ loop ({got['compiler']}, -O3), {got['points']} random states, us per point; "
+             "scara-sym's batch of this run beside it (ratio = scara-sym / C++; <= 3 is the aim):"]
+    for ours_name, algo in (("inverse_dynamics", "rnea"), ("mass_matrix", "crba"), ("forward_dynamics", "aba")):
+        mine = ours.get(ours_name)
+        ratio = f"{mine / got[algo]:.2f}" if mine else "-"
+        lines.append(f"  {algo:<6} {got[algo]:8.3f}   scara-sym {ours_name:<17} {mine if mine else float('nan'):8.3f}   "
+                     f"ratio {ratio}")
+    lines.append("  (scara-sym's torques include the motor friction and rotor terms, Pinocchio's C++ rnea the "
+                 "armature only; Pinocchio's crba fills the upper triangle.)")
+    return "\n".join(lines)
