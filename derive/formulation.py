@@ -12,7 +12,9 @@ Counted with the robot file's numbers folded in, as `functions()` builds them:
   them, with CasADi's common-subexpression elimination but not sympy's. That is a cheap estimate
   (sympy's CSE in the writer finds a little more: the tutorial SCARA's estimate is about 1.1 x its
   written count); when it comes within `CLOSE` of the best program's count, the Lagrangian closed
-  form is grouped and written as usual and its written count decides (`refine`).
+  form is grouped and written as usual and its written count decides. When even a lower bound of it
+  (`ring_terms`: one addition per term) is CLOSE x the program's count, the estimate is not built
+  (at seven joints it is some 50,000 instructions, seconds of work) and the bound is recorded.
 
 The choice and every count go into the manifest (`formulation`).
 """
@@ -89,28 +91,12 @@ def to_sx(e: sp.Expr, env: dict):
     raise TypeError(f"to_sx: no CasADi form for {type(e).__name__}")
 
 
-def ring_count(spec, sym, tr, polys, friction) -> int:
-    """CasADi instructions of the polynomials `polys` (TrigRing dicts) plus `friction` (sympy) with the
-    robot file's numbers folded in, each grouped by trigonometric factor (module docstring)."""
-    import casadi as ca
-
-    n = spec.n
-    q, qd, qdd = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd"))
-    env = {}
-    for i in range(n):
-        env[sym.q[i]], env[sym.qd[i]], env[sym.qdd[i]] = q[i], qd[i], qdd[i]
+def _numeric_coefficients(spec, sym, tr):
+    """coefficient (PolyElement) -> its value with the robot file's numbers, memoised."""
     numbers = {s: float(v) for s, v in zip(sym.params, spec.params())}
     numbers.update({s: float(v) for s, v in sym.consts.items()})
     ring_values = [numbers.get(s, 0.0) for s in tr.params]
-    gens = []
-    for g in tr.gens:
-        if isinstance(g, (sp.sin, sp.cos)):
-            arg = to_sx(g.args[0], env)
-            gens.append(ca.sin(arg) if isinstance(g, sp.sin) else ca.cos(arg))
-        else:
-            gens.append(env[g])
-    ntrig = 2 * len(tr.args)
-    memo = {}
+    memo: dict = {}
 
     def coeff(c):
         if c not in memo:
@@ -123,6 +109,39 @@ def ring_count(spec, sym, tr, polys, friction) -> int:
                 total += t
             memo[c] = total
         return memo[c]
+
+    return coeff
+
+
+def ring_terms(spec, sym, tr, polys) -> int:
+    """The number of terms of the polynomials `polys` whose coefficient is not zero with the robot file's
+    numbers, less one per polynomial: a lower bound of the instructions of any form that adds them up
+    (each term, after the first of its polynomial, costs at least the addition that takes it in)."""
+    coeff = _numeric_coefficients(spec, sym, tr)
+    return sum(max(0, sum(1 for c in d.values() if coeff(c) != 0.0) - 1) for d in polys)
+
+
+def ring_count(spec, sym, tr, polys, friction) -> int:
+    """CasADi instructions of the polynomials `polys` (TrigRing dicts) plus `friction` (sympy) with the
+    robot file's numbers folded in, each grouped by trigonometric factor (module docstring)."""
+    import casadi as ca
+
+    n = spec.n
+    q, qd, qdd = (ca.SX.sym(s, n) for s in ("q", "qd", "qdd"))
+    env = {}
+    for i in range(n):
+        env[sym.q[i]], env[sym.qd[i]], env[sym.qdd[i]] = q[i], qd[i], qdd[i]
+    numbers = {s: float(v) for s, v in zip(sym.params, spec.params())}
+    numbers.update({s: float(v) for s, v in sym.consts.items()})
+    coeff = _numeric_coefficients(spec, sym, tr)
+    gens = []
+    for g in tr.gens:
+        if isinstance(g, (sp.sin, sp.cos)):
+            arg = to_sx(g.args[0], env)
+            gens.append(ca.sin(arg) if isinstance(g, sp.sin) else ca.cos(arg))
+        else:
+            gens.append(env[g])
+    ntrig = 2 * len(tr.args)
 
     def monomial(exps, start, stop):
         out = 1

@@ -182,12 +182,16 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
         counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p), "inverse_dynamics",
                                                                      ["q", "qd", "qdd"], spec, sym)
                   for form, p in programs.items()}
-        counts["lagrangian_estimate"] = formulation.ring_count(spec, sym, tr, tau, F)
+        best = min(counts.values())
+        bound = formulation.ring_terms(spec, sym, tr, tau)
+        if bound >= formulation.CLOSE * best:  # far: the Lagrangian form's lower bound is enough
+            counts["lagrangian_lower_bound"] = bound
+        else:
+            counts["lagrangian_estimate"] = formulation.ring_count(spec, sym, tr, tau, F)
         choice.update(counts=counts)
         st.mark("formulation", "instruction counts of the inverse dynamics: "
                 + ", ".join(f"{k} {v}" for k, v in counts.items()))
-        best = min(v for k, v in counts.items() if k.startswith("newton_euler"))
-        return counts["lagrangian_estimate"] < formulation.CLOSE * best  # close: group and count it as written
+        return counts.get("lagrangian_estimate", bound) < formulation.CLOSE * best  # close: count it as written
 
     dyn = derive_dynamics(kin, progress=lambda msg: st.mark(None, msg), decide=decide)
     counts = choice["counts"]
@@ -196,7 +200,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
         counts["lagrangian"] = formulation.builder_count(_builder_text(sym, dyn, b), "inverse_dynamics",
                                                          ["q", "qd", "qdd"], spec, sym, dyn.groups.order)
     ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
-    chosen = next(k for k, _ in ranked if k != "lagrangian_estimate")
+    chosen = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
     d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=None, seconds=0.0,
                    programs=programs, formulation={"inverse_dynamics": chosen, "forward_dynamics_torque": chosen,
                                                    "instructions": dict(sorted(counts.items()))})

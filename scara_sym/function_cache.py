@@ -40,7 +40,7 @@ from .compiled import CacheWarning, cache_folder
 __all__ = ["cached_functions", "cached_module_code", "functions_folder"]
 
 _NAME = re.compile(r"(?P<key>[0-9a-f]{64})-(?P<sha>[0-9a-f]{64})\.json")
-_FORMAT = "scara-sym serialized functions 1"
+_FORMAT = "scara-sym serialized functions 2"
 
 
 def functions_folder() -> Path:
@@ -82,11 +82,11 @@ def _read(path: Path, key: str, module) -> tuple[dict | None, str]:
         return None, "it was written for another cache entry"
     funcs, expected = {}, _expected(module)
     try:
-        for name, text in doc["functions"].items():
+        for name, text in doc["functions"]:
             funcs[name] = ca.Function.deserialize(text)
-    except (KeyError, TypeError, AttributeError, RuntimeError) as e:
+    except (KeyError, TypeError, ValueError, AttributeError, RuntimeError) as e:
         return None, f"its Functions do not deserialize ({str(e).strip()[:120]})"
-    if set(funcs) != set(expected) or any(
+    if list(funcs) != list(expected) or any(
             (funcs[k].name_in(), funcs[k].name_out()) != (ins, outs) for k, (ins, outs) in expected.items()):
         return None, "its Functions are not the generated module's (names, inputs or outputs differ)"
     return funcs, ""
@@ -94,7 +94,7 @@ def _read(path: Path, key: str, module) -> tuple[dict | None, str]:
 
 def _write(folder: Path, key: str, funcs: dict) -> None:
     doc = {"format": _FORMAT, "key": key, "casadi": ca.__version__,
-           "functions": {name: f.serialize() for name, f in sorted(funcs.items())}}
+           "functions": [[name, f.serialize()] for name, f in funcs.items()]}  # in the module's order
     data = json.dumps(doc, sort_keys=True).encode()
     sha = hashlib.sha256(data).hexdigest()
     folder.mkdir(parents=True, exist_ok=True)

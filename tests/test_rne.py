@@ -187,3 +187,4 @@ def test_serialized_functions_are_verified(tmp_path, monkeypatch):
     before = sorted(folder.glob("*.json"))
     robot.without_motors()
     assert sorted(folder.glob("*.json")) == before
+    assert list(again) == list(robot.module.SIGNATURES)  # the module's order, as module.functions() gives

@@ -330,7 +330,7 @@ def test_inverse_dynamics_is_newton_euler(name):
     counts = form["instructions"]
     assert counts[form["inverse_dynamics"]] == m["instructions"]["inverse_dynamics"] == min(
         v for k, v in counts.items() if k.startswith("newton_euler"))
-    assert counts["lagrangian_estimate"] > m["instructions"]["inverse_dynamics"]
+    assert counts.get("lagrangian_estimate", counts.get("lagrangian_lower_bound")) > m["instructions"]["inverse_dynamics"]
     if name == "puma560":
         assert m["instructions"]["inverse_dynamics"] <= 700
     assert {"kinematics", "coriolis", "grouping", "checks", "python_module", "equations"} <= set(m["stage_seconds"])
