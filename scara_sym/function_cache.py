@@ -95,13 +95,17 @@ def _read(path: Path, key: str, module) -> tuple[dict | None, str]:
 def _write(folder: Path, key: str, funcs: dict) -> None:
     doc = {"format": _FORMAT, "key": key, "casadi": ca.__version__,
            "functions": [[name, f.serialize()] for name, f in funcs.items()]}  # in the module's order
-    data = json.dumps(doc, sort_keys=True).encode()
-    sha = hashlib.sha256(data).hexdigest()
+    _put(folder, key, json.dumps(doc, sort_keys=True).encode(), ".json")
+
+
+def _put(folder: Path, key: str, data: bytes, suffix: str) -> None:
+    """`data` as <folder>/<key>-<sha256 of data><suffix>, written whole to a private temporary file
+    first and moved into place (os.replace): atomic, and safe when two processes write the same entry."""
     folder.mkdir(parents=True, exist_ok=True)
     tmp = folder / f".{key[:16]}.tmp-{os.getpid()}-{secrets.token_hex(4)}"
     try:
         tmp.write_bytes(data)
-        os.replace(tmp, folder / f"{key}-{sha}.json")
+        os.replace(tmp, folder / f"{key}-{hashlib.sha256(data).hexdigest()}{suffix}")
     finally:
         if tmp.exists():
             tmp.unlink()
@@ -172,16 +176,8 @@ def cached_module_code(path: Path, source: bytes):
                       "checksum in its name, or it was written for another module); it is compiled again",
                       CacheWarning, stacklevel=3)
     code = compile(source, str(path), "exec", dont_inherit=True)
-    data = key.encode() + marshal.dumps(code)
     try:
-        folder.mkdir(parents=True, exist_ok=True)
-        tmp = folder / f".{key[:16]}.tmp-{os.getpid()}-{secrets.token_hex(4)}"
-        try:
-            tmp.write_bytes(data)
-            os.replace(tmp, folder / f"{key}-{hashlib.sha256(data).hexdigest()}.code")
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+        _put(folder, key, key.encode() + marshal.dumps(code), ".code")
     except OSError:
         pass
     return code

@@ -335,3 +335,31 @@ def test_inverse_dynamics_is_newton_euler(name):
         assert m["instructions"]["inverse_dynamics"] <= 700
     assert {"kinematics", "coriolis", "grouping", "checks", "python_module", "equations"} <= set(m["stage_seconds"])
     print(f"{name}: inverse dynamics {form['inverse_dynamics']}, counts {counts}; stages {m['stage_seconds']}")
+
+
+@pytest.mark.slow
+@needs_derivation
+def test_puma560_embedded_c_builds_to_the_c_standard_checks(tmp_path):
+    """The Puma 560's embedded C, as its derivation wrote it, compiles with the embedded-C tests' flags
+    (c_writer.TEST_CFLAGS: C99, -Wall -Wextra -Werror -pedantic ...), its self-test passes against the
+    Python values, and its header gives each Function's CasADi instruction count (the Newton-Euler
+    inverse dynamics among them)."""
+    import shutil
+    import subprocess
+
+    from scara_sym.derive import c_writer
+
+    cc = next((c for c in ("gcc", "cc", "clang") if shutil.which(c)), None)
+    if cc is None:
+        pytest.skip("no C compiler on PATH")
+    robot, _, _ = _derived("puma560")
+    for f in ("puma560_embedded.c", "puma560_embedded.h", "puma560_selftest.c", "puma560_test_vectors.h"):
+        shutil.copy(robot.folder / f, tmp_path / f)
+    cmd = [cc, *c_writer.TEST_CFLAGS, "puma560_selftest.c", "puma560_embedded.c", "-o", "selftest", "-lm"]
+    p = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and not p.stderr.strip(), p.stderr
+    run = subprocess.run([str(tmp_path / "selftest")], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0 and run.stdout.rstrip().endswith("PASS"), run.stdout
+    header = (tmp_path / "puma560_embedded.h").read_text()
+    n_id = robot.manifest["instructions"]["inverse_dynamics"]
+    assert f"{n_id} CasADi instructions" in header and n_id <= 700
