@@ -406,6 +406,16 @@ def _job_equations() -> str:
     return equations_markdown(_JOB[0], _JOB[1])
 
 
+def _children_cpu() -> float:
+    """CPU seconds of this process's finished child processes (the workers), 0 where unknown."""
+    try:
+        import resource
+    except ImportError:
+        return 0.0
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def _worker_pool(d: Derivation):
     """A pool of two forked workers for a derivation of five or more joints on a machine with two
     or more cores (None otherwise: the writers run here). SCARA_SYM_WORKERS=0 switches them off."""
@@ -491,6 +501,7 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     st = _Stages(progress)
     tmp = _make_temporary(target)
     pool = _worker_pool(d)
+    children0 = _children_cpu()
     try:
         jobs = {}
         if pool is not None:
@@ -516,6 +527,9 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
         embedded = write_embedded_c(num, tmp, spec.name, header, spec)
         st.mark("embedded_c", "embedded C, self-test and test vectors written")
         equations = jobs["equations"].result() if "equations" in jobs else equations_markdown(d, command)
+        if pool is not None:  # done: their CPU time counts once they have exited
+            pool.shutdown(wait=True)
+            st.cpu["workers"] = round(_children_cpu() - children0, 3)
         (tmp / "equations.md").write_text(equations)
         st.mark("equations", "equations written")
         manifest = {
