@@ -119,9 +119,19 @@ def derive_dynamics(kin: Kinematics, progress=lambda msg: None, decide=None) -> 
 
     # Coriolis and centrifugal matrix from the Christoffel symbols of M
     half = P(sp.Rational(1, 2))
-    dM = [[[tr.diff(M[r][c], qi) for c in range(n)] for r in range(n)] for qi in sym.q]
-    C = [[tr.scale(tr.add(*[tr.times_var(tr.add(dM[i][k][j], dM[j][k][i], tr.scale(dM[k][i][j], P(-1))), sym.qd[i])
-                            for i in range(n)]), half) for j in range(n)] for k in range(n)]
+    dM = [[[None] * n for _ in range(n)] for _ in range(n)]  # dM[i][r][c] = dM_rc / dq_i, M symmetric
+    for i, qi in enumerate(sym.q):
+        for r in range(n):
+            for c in range(r, n):
+                dM[i][r][c] = dM[i][c][r] = tr.diff(M[r][c], qi)
+    minus = P(-1)
+    gamma = {}  # Gamma_kij = Gamma_kji: each computed once
+    for k in range(n):
+        for i in range(n):
+            for j in range(i, n):
+                gamma[k, i, j] = gamma[k, j, i] = tr.scale(
+                    tr.add(dM[i][k][j], dM[j][k][i], tr.scale(dM[k][i][j], minus)), half)
+    C = [[tr.add(*[tr.times_var(gamma[k, i, j], sym.qd[i]) for i in range(n)]) for j in range(n)] for k in range(n)]
     Cqd = [tr.add(*[tr.times_var(C[k][j], sym.qd[j]) for j in range(n)]) for k in range(n)]
     progress("Coriolis matrix from the Christoffel symbols")
 
