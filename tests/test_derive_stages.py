@@ -171,3 +171,17 @@ def test_scara_closed_form_returns_through_its_own_forward_kinematics():
                     assert abs(B[r][c] - P[r][c]) < 1e-9, (q, r, c)
     # outside the family: none
     assert derive_scara_ik(stage1(ROBOTS / "planar2r.toml")[2]) is None
+
+
+def test_stages_are_timed_and_the_checks_are_exact():
+    """derive() times each stage (wall and CPU seconds, in order) and says how it checked: the
+    tutorial's SCARA has exact numbers only, so the identities are checked modulo a prime."""
+    from scara_sym.derive.pipeline import check_derivation, derive
+
+    seen = []
+    d = derive(read_robot(SHIPPED / "scara_tutorial.toml"), progress=seen.append)
+    assert list(d.stages)[:3] == ["kinematics", "newton_euler", "mass_matrix"] and "checks" in d.stages
+    assert set(d.stages) == set(d.stages_cpu) and all(v >= 0 for v in d.stages.values())
+    assert any("checks passed (exact, modulo 2^61 - 1" in msg for msg in seen)
+    assert all(msg.endswith(" s)") for msg in seen[1:])  # every stage's message ends with its times
+    assert check_derivation(d).startswith("exact")
