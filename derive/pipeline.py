@@ -44,7 +44,7 @@ from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
 from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
-from .rne import FORMS, Program, derive_rne
+from .rne import FORMS, Program, derive_mass_program, derive_rne
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
 
@@ -69,11 +69,20 @@ class Derivation:
     stages: dict = field(default_factory=dict)
     stages_cpu: dict = field(default_factory=dict)  # the same in CPU seconds of this process
 
+    #: the Newton-Euler programs of M by form (derive/rne.py, derive_mass_program)
+    mass_programs: dict = field(default_factory=dict)
+
     @property
     def torque_program(self) -> Program | None:
         """The Newton-Euler program that writes the inverse dynamics, or None (the Lagrangian closed form)."""
         form = self.formulation.get("inverse_dynamics", "lagrangian")
         return self.programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
+
+    @property
+    def mass_program(self) -> Program | None:
+        """The Newton-Euler program that writes M(q), or None (the Lagrangian closed form)."""
+        form = self.formulation.get("mass_matrix", "lagrangian")
+        return self.mass_programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
 
     def closed_forms(self) -> dict[str, list[sp.Matrix]]:
         """The closed form of each quantity, keyed by its name in the table (derive/quantities.py):
@@ -83,7 +92,7 @@ class Derivation:
             "fk": [k.tool_pose],
             "link_frames": list(k.world_frames()[:n + 1]),
             "jacobian": [k.jacobian],
-            "mass_matrix": [d.M],
+            "mass_matrix": [self.mass_program.outputs if self.mass_program else d.M],
             "coriolis": [d.C],
             "gravity_torque": [d.G],
             "friction_torque": [d.F],
@@ -120,7 +129,8 @@ class Derivation:
             if got != shapes:
                 raise DerivationError(f"{self.spec.name}: the closed form of {q.name} has outputs of shapes {got}, "
                                       f"its row in derive/quantities.py {dict(zip(names, shapes))}")
-            program = self.torque_program.assignments if q.name == "inverse_dynamics" and self.torque_program else ()
+            chosen = {"inverse_dynamics": self.torque_program, "mass_matrix": self.mass_program}.get(q.name)
+            program = chosen.assignments if chosen else ()
             out.append(Builder(q.name, q.summary(), [a.name for a in q.inputs], list(zip(names, mats)),
                                collect=q.name not in _NOT_TRIG_POLYNOMIALS and not program, program=program))
         return out
@@ -206,6 +216,9 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
                                                    "instructions": dict(sorted(counts.items()))})
     st.mark("formulation", f"inverse dynamics: {chosen} ({counts[chosen]} CasADi instructions; "
             + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k != chosen) + ")")
+    _choose_mass_matrix(d)
+    st.mark("formulation", f"mass matrix: {d.formulation['mass_matrix']} ("
+            + ", ".join(f"{k} {v}" for k, v in d.formulation["mass_matrix_instructions"].items()) + ")")
     d.ik = derive_scara_ik(kin)
     st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
         f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
@@ -218,10 +231,46 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     return d
 
 
-def program_source(sym, program: Program) -> str:
-    """The builder source of a Newton-Euler program of the inverse dynamics (as the module writes it)."""
-    b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", program.outputs)], collect=False,
-                program=program.assignments)
+def _choose_mass_matrix(d: Derivation) -> None:
+    """M by the Lagrangian closed form or a Newton-Euler program (derive_mass_program), whichever is fewer
+    CasADi instructions with the robot file's numbers; the Lagrangian form is counted as written when a
+    lower bound of it (one addition per non-zero term) comes within formulation.CLOSE of the program."""
+    spec, sym, dyn, n = d.spec, d.sym, d.dyn, d.spec.n
+    d.mass_programs = {form: derive_mass_program(d.kin, form) for form in FORMS}
+    counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p, "mass_matrix"), "mass_matrix",
+                                                                 ["q"], spec, sym)
+              for form, p in d.mass_programs.items()}
+    best = min(counts.values())
+    values = {s: float(v) for s, v in zip(sym.params, spec.params())}
+    values.update({s: float(v) for s, v in sym.consts.items()})
+    values.update({s: float(e.xreplace(values)) for s, e in dyn.groups.order})
+
+    def coefficient(term) -> float:  # the term's number times its parameters and groups
+        v = 1.0
+        for f in sp.Mul.make_args(term):
+            base, ex = f.as_base_exp()
+            if f.is_Number:
+                v *= float(f)
+            elif base in values:
+                v *= values[base] ** int(ex)
+        return v
+
+    bound = sum(max(0, sum(1 for t in sp.Add.make_args(dyn.M[r, c]) if coefficient(t) != 0.0) - 1)
+                for r in range(n) for c in range(r, n))
+    if bound >= formulation.CLOSE * best:
+        counts["lagrangian_lower_bound"] = bound
+    else:
+        counts["lagrangian"] = formulation.builder_count(builder_text(d, "mass_matrix", lagrangian=True),
+                                                         "mass_matrix", ["q"], spec, sym, dyn.groups.order)
+    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
+    d.formulation["mass_matrix"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+    d.formulation["mass_matrix_instructions"] = dict(sorted(counts.items()))
+
+
+def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str:
+    """The builder source of a Newton-Euler program (the inverse dynamics or M, as the module writes it)."""
+    inputs = ["q", "qd", "qdd"] if name == "inverse_dynamics" else ["q"]
+    b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
                           {s: i for i, s in enumerate(sym.params)}, {})
 
@@ -280,6 +329,16 @@ def check_derivation(d: Derivation, points: int = 2) -> str:
             for c in range(n):
                 v = pt.add(v, pt.add(pt.mul(M[r][c], qdd[c]), pt.mul(C[r][c], qd[c])))
             lhs.append(v)
+        for form, prog in d.mass_programs.items():
+            local = pt.fork()
+            for s, e in prog.assignments:
+                local.define(s, e)
+            for r in range(n):
+                for c in range(n):
+                    got = local.value(prog.outputs[r, c])
+                    if differ(got, M[r][c]):
+                        raise DerivationError(f"{name}: M_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
+                                              "from the Lagrangian M: " + show(got, M[r][c]))
         forms = {f"newton_euler_{form}": prog for form, prog in d.programs.items()}
         if dyn.tau is not None:
             forms["lagrangian"] = None
@@ -378,10 +437,16 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     return "".join(out)
 
 
-def builder_text(d: Derivation, name: str) -> str:
-    """The source of one builder of the generated module (as module_source writes it)."""
+def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
+    """The source of one builder of the generated module (as module_source writes it); `lagrangian`:
+    the Lagrangian closed form's builder whatever the formulation chosen."""
     sym = d.sym
-    b = next(b for b in d.builders if b.name == name)
+    if lagrangian:
+        forms = {"mass_matrix": d.dyn.M, "inverse_dynamics": d.dyn.tau}
+        row = quantities.quantity(name)
+        b = Builder(name, row.summary(), [a.name for a in row.inputs], [(row.output_names(d.spec.n)[0], forms[name])])
+    else:
+        b = next(b for b in d.builders if b.name == name)
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
                           {s: i for i, s in enumerate(sym.params)},

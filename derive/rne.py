@@ -144,8 +144,37 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
     + r x f) or "origin" (through h = m r and I_o, no a_c)."""
     if form not in FORMS:
         raise ValueError(f"derive_rne: form {form!r}, expected one of {FORMS}")
-    sym, spec, n = kin.sym, kin.spec, kin.sym.n
+    sym, n = kin.sym, kin.sym.n
     rec = _Recorder()
+    tau = _recursion(rec, kin, form, sym.qd, sym.qdd, gravity=True)
+    out = []
+    for i in range(n):
+        rotor = sym.link(i, "G") ** 2 * sym.link(i, "Jm") * sym.qdd[i]
+        out.append(rec.let(tau[i] + rotor) + sp.expand(friction[i]))  # expanded: |G| Tc folds into one number
+    return Program(assignments=rec.assignments, outputs=sp.Matrix(out))
+
+
+def derive_mass_program(kin: Kinematics, form: str = "com") -> Program:
+    """M(q) by the same recursion: column j is the torque of qdd = e_j at rest without gravity (the
+    composite-rigid-body idea: only links j..n move, so pass j costs O(n - j)), plus the rotor's
+    G_j^2 Jm_j on the diagonal; the lower triangle is computed and mirrored (M exactly symmetric)."""
+    sym, n = kin.sym, kin.sym.n
+    rec = _Recorder()
+    M = [[None] * n for _ in range(n)]
+    zero = [sp.Integer(0)] * n
+    for j in range(n):
+        unit = [sp.Integer(1 if k == j else 0) for k in range(n)]
+        col = _recursion(rec, kin, form, zero, unit, gravity=False, first=j)
+        for i in range(j, n):
+            e = col[i] + (sym.link(j, "G") ** 2 * sym.link(j, "Jm") if i == j else 0)
+            M[i][j] = M[j][i] = rec.let(e)
+    return Program(assignments=rec.assignments, outputs=sp.Matrix(M))
+
+
+def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: int = 0) -> list:
+    """The rigid-body joint torques of the Newton-Euler recursion for joint rates `qd` and accelerations
+    `qdd` (symbols or numbers), with gravity or without; joints before `first` are not needed."""
+    sym, spec, n = kin.sym, kin.spec, kin.sym.n
 
     def joint_of(val):
         """The joint whose variable the factor's value carries, or None (a constant factor)."""
@@ -159,7 +188,7 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
     g = sp.Matrix(sym.gravity)
     w = [sp.Integer(0)] * 3
     wd = [sp.Integer(0)] * 3
-    a = rec.vec(_apply_t(Rb, [-x for x in g]))
+    a = rec.vec(_apply_t(Rb, [-x for x in g])) if gravity else [sp.Integer(0)] * 3
     link_state = []
     for i in range(n):
         for kind, val in kin.steps[i]:
@@ -168,16 +197,16 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
                 R = _rotation(kind, val)
                 w, wd, a = rec.vec(_apply_t(R, w)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
                 if j is not None:
-                    qd, qdd = sym.qd[j], sym.qdd[j]
-                    wd = rec.vec([wd[0] + w[1] * qd, wd[1] - w[0] * qd, wd[2] + qdd])
-                    w = [w[0], w[1], rec.let(w[2] + qd)]
+                    qdj, qddj = qd[j], qdd[j]
+                    wd = rec.vec([wd[0] + w[1] * qdj, wd[1] - w[0] * qdj, wd[2] + qddj])
+                    w = [w[0], w[1], rec.let(w[2] + qdj)]
             else:
                 p = _offset(kind, val)
                 wp = _cross(w, p)
                 a = rec.vec(_add(a, _cross(wd, p), _cross(w, wp)))
                 if j is not None:
-                    qd, qdd = sym.qd[j], sym.qdd[j]
-                    a = rec.vec([a[0] + 2 * w[1] * qd, a[1] - 2 * w[0] * qd, a[2] + qdd])
+                    qdj, qddj = qd[j], qdd[j]
+                    a = rec.vec([a[0] + 2 * w[1] * qdj, a[1] - 2 * w[0] * qdj, a[2] + qddj])
         link_state.append((w, wd, a))
 
     # each link's own wrench about its frame's origin
@@ -188,7 +217,7 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
     # backward: the wrench of links i..n, down to each joint
     tau = [None] * n
     f, nn = [sp.Integer(0)] * 3, [sp.Integer(0)] * 3
-    for i in reversed(range(n)):
+    for i in reversed(range(first, n)):
         f = rec.vec(_add(f, own[i][0]))
         nn = rec.vec(_add(nn, own[i][1]))
         for kind, val in reversed(kin.steps[i]):
@@ -203,8 +232,4 @@ def derive_rne(kin: Kinematics, friction: sp.Matrix, form: str = "com") -> Progr
                     tau[j] = f[2]
                 p = _offset(kind, val)
                 nn = rec.vec(_add(nn, _cross(p, f)))
-    out = []
-    for i in range(n):
-        rotor = sym.link(i, "G") ** 2 * sym.link(i, "Jm") * sym.qdd[i]
-        out.append(rec.let(tau[i] + rotor) + sp.expand(friction[i]))  # expanded: |G| Tc folds into one number
-    return Program(assignments=rec.assignments, outputs=sp.Matrix(out))
+    return tau

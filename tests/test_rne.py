@@ -24,7 +24,7 @@ import scara_sym
 from scara_sym.derive import formulation, pipeline, probe
 from scara_sym.derive.dynamics import friction
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols
-from scara_sym.derive.rne import FORMS, Program, derive_rne
+from scara_sym.derive.rne import FORMS, Program, derive_mass_program, derive_rne
 from scara_sym.errors import DerivationError
 from scara_sym.spec import read_robot
 
@@ -47,6 +47,33 @@ def _programs(path: Path):
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
     return spec, sym, {form: derive_rne(kin, friction(sym), form) for form in FORMS}
+
+
+@functools.lru_cache(maxsize=None)
+def _mass_programs(path: Path):
+    spec = read_robot(path)
+    sym = make_symbols(spec)
+    kin = derive_kinematics(spec, sym)
+    return spec, sym, {form: derive_mass_program(kin, form) for form in FORMS}
+
+
+@pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
+def test_mass_program_against_pinocchio_crba(path):
+    """M(q) by the Newton-Euler columns (derive_mass_program), both forms, against Pinocchio's crba
+    (its armature G^2 Jm included), 1e-12; exactly symmetric."""
+    spec, sym, programs = _mass_programs(path)
+    ref = pin_ref.PinocchioRef(spec)
+    rng = np.random.default_rng(8)
+    lo, hi = np.array([j.qlim for j in spec.joints]).T
+    for form, prog in programs.items():
+        f = formulation.builder_function(pipeline.program_source(sym, prog, "mass_matrix"), "mass_matrix", ["q"],
+                                         spec, sym)
+        for _ in range(20):
+            q = rng.uniform(lo, hi)
+            got, want = np.array(f(q)), ref.mass_matrix(q)
+            assert np.array_equal(got, got.T)
+            err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
+            assert err <= 1e-12, f"{spec.name} ({form}): M differs from Pinocchio's crba by {err:.3g}"
 
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
@@ -74,7 +101,7 @@ def test_the_tutorial_scara_keeps_its_lagrangian_inverse_dynamics():
     assert d.formulation["inverse_dynamics"] == "lagrangian" and d.torque_program is None
     assert counts["lagrangian"] < min(counts[f"newton_euler_{f}"] for f in FORMS)
     committed = scara_sym.load().manifest  # the committed generated/ folder
-    assert committed["formulation"] == d.formulation
+    assert committed["formulation"] == d.formulation and d.formulation["mass_matrix"] == "lagrangian"
     assert committed["instructions"]["inverse_dynamics"] == counts["lagrangian"]
 
 
