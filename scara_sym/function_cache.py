@@ -98,6 +98,14 @@ def _write(folder: Path, key: str, funcs: dict) -> None:
     _put(folder, key, json.dumps(doc, sort_keys=True).encode(), ".json")
 
 
+def _candidates(folder: Path, key: str, suffix: str) -> list[Path]:
+    """The files of an entry, <key>-*<suffix>, sorted (none when the folder cannot be read)."""
+    try:
+        return sorted(folder.glob(f"{key}-*{suffix}"))
+    except OSError:
+        return []
+
+
 def _put(folder: Path, key: str, data: bytes, suffix: str) -> None:
     """`data` as <folder>/<key>-<sha256 of data><suffix>, written whole to a private temporary file
     first and moved into place (os.replace): atomic, and safe when two processes write the same entry."""
@@ -120,11 +128,7 @@ def cached_functions(module, p) -> dict:
     if key is None:
         return module.functions(p)
     folder = functions_folder()
-    try:
-        candidates = sorted(folder.glob(f"{key}-*.json"))
-    except OSError:
-        candidates = []
-    for path in candidates:
+    for path in _candidates(folder, key, ".json"):
         funcs, why = _read(path, key, module)
         if funcs is not None:
             return funcs
@@ -154,11 +158,7 @@ def cached_module_code(path: Path, source: bytes):
     key = hashlib.sha256(b"\0".join([_FORMAT.encode(), hashlib.sha256(source).digest(),
                                       importlib.util.MAGIC_NUMBER])).hexdigest()
     folder = functions_folder()
-    try:
-        candidates = sorted(folder.glob(f"{key}-*.code"))
-    except OSError:
-        candidates = []
-    for cand in candidates:
+    for cand in _candidates(folder, key, ".code"):
         try:
             data = cand.read_bytes()
         except OSError:
