@@ -30,6 +30,8 @@ import random
 
 import sympy as sp
 
+from scara_sym.errors import DerivationError
+
 #: the prime of the modular checks (a Mersenne prime, = 3 mod 4)
 P = (1 << 61) - 1
 
@@ -269,7 +271,7 @@ class FloatPoint(_Point):
         return math.cos(a), math.sin(a)
 
 
-def points(sym, exprs, defs=(), count: int = 2, seed: int = 0):
+def points_for(sym, exprs, defs=(), count: int = 2, seed: int = 0):
     """`count` random points for checking identities among `exprs`: ModularPoints when every number in
     them is exact, else FloatPoints. Returns (points, exact: bool)."""
     rng = random.Random(seed)
@@ -282,3 +284,79 @@ def points(sym, exprs, defs=(), count: int = 2, seed: int = 0):
     except NotExact:
         rng = random.Random(seed)
         return [FloatPoint(sym, rng, defs) for _ in range(count)], False
+
+
+def check_derivation(d, points: int = 2) -> str:
+    """Refuse a derivation whose M is not symmetric, whose dM/dt - 2C is not skew-symmetric, or
+    where M qdd + C qd + G + F differs from a formulation of tau: the Lagrangian closed form (when
+    grouped) and every recursive Newton-Euler program, an independent derivation of the same torque.
+
+    M's symmetry is structural (the same expression). The identities are checked at `points`
+    random points (derive/probe.py): in exact arithmetic modulo the prime 2^61 - 1 on the torus
+    cos^2 + sin^2 = 1 when the closed forms hold exact numbers only (a randomized proof, by the
+    Schwartz-Zippel lemma a false pass has probability below 1e-15 per point), else in floats at
+    random real points with a tolerance of 1e-9 of the size of M (a strong test; round-off terms of
+    float constants remain). dM/dt comes by forward differentiation in the same arithmetic. Returns
+    which ("exact, modulo 2^61 - 1, 2 random points" or "floating point, ...")."""
+    sym, dyn, n, name = d.sym, d.dyn, d.spec.n, d.spec.name
+    for r in range(n):
+        for c in range(r + 1, n):
+            if dyn.M[r, c] != dyn.M[c, r] and sp.expand(dyn.M[r, c] - dyn.M[c, r]) != 0:
+                raise DerivationError(f"{name}: M is not symmetric at ({r + 1}, {c + 1})")
+    closed = [*dyn.M, *dyn.C, *dyn.G, *dyn.F] + ([*dyn.tau] if dyn.tau is not None else [])
+    pts, exact = points_for(sym, closed, defs=dyn.groups.order, count=points)
+    how = (f"exact, modulo 2^61 - 1, {points} random points" if exact
+           else f"floating point, {points} random points, relative 1e-9")
+    for k, pt in enumerate(pts):
+        M = [[pt.value(dyn.M[r, c]) for c in range(n)] for r in range(n)]
+        scale = 1.0 if exact else 1.0 + max(abs(x) for row in M for x in row)
+
+        def differ(a, b):
+            return (a - b) % P != 0 if exact else abs(a - b) > 1e-9 * scale
+
+        def show(a, b):
+            return "differs at a random point (exact arithmetic)" if exact else f"differs by {abs(a - b):.3g}"
+
+        dM = [[pt.dual(dyn.M[r, c])[1] for c in range(n)] for r in range(n)]
+        C = [[pt.value(dyn.C[r, c]) for c in range(n)] for r in range(n)]
+        for r in range(n):
+            for c in range(r, n):
+                s_rc = pt.add(dM[r][c], pt.mul(pt.number(sp.Integer(-2)), C[r][c]))
+                s_cr = pt.add(dM[c][r], pt.mul(pt.number(sp.Integer(-2)), C[c][r]))
+                if differ(pt.add(s_rc, s_cr), pt.zero):
+                    raise DerivationError(f"{name}: dM/dt - 2C is not skew-symmetric at ({r + 1}, {c + 1}): S + S^T "
+                                          + show(pt.add(s_rc, s_cr), pt.zero))
+        qd = [pt.vals[s] for s in sym.qd]
+        qdd = [pt.vals[s] for s in sym.qdd]
+        lhs = []
+        for r in range(n):
+            v = pt.add(pt.value(dyn.G[r]), pt.value(dyn.F[r]))
+            for c in range(n):
+                v = pt.add(v, pt.add(pt.mul(M[r][c], qdd[c]), pt.mul(C[r][c], qd[c])))
+            lhs.append(v)
+        for form, prog in d.mass_programs.items():
+            local = pt.fork()
+            for s, e in prog.assignments:
+                local.define(s, e)
+            for r in range(n):
+                for c in range(n):
+                    got = local.value(prog.outputs[r, c])
+                    if differ(got, M[r][c]):
+                        raise DerivationError(f"{name}: M_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
+                                              "from the Lagrangian M: " + show(got, M[r][c]))
+        forms = {f"newton_euler_{form}": prog for form, prog in d.programs.items()}
+        if dyn.tau is not None:
+            forms["lagrangian"] = None
+        for label, prog in forms.items():
+            if prog is None:
+                got = [pt.value(e) for e in dyn.tau]
+            else:
+                local = pt.fork()
+                for s, e in prog.assignments:
+                    local.define(s, e)
+                got = [local.value(e) for e in prog.outputs]
+            for r in range(n):
+                if differ(got[r], lhs[r]):
+                    raise DerivationError(f"{name}: tau_{r + 1} of the {label.replace('_', ' ')} formulation differs "
+                                          f"from (M qdd + C qd + G + F)_{r + 1}: " + show(got[r], lhs[r]))
+    return how

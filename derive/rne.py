@@ -49,13 +49,6 @@ class Program:
     assignments: list[tuple[sp.Symbol, sp.Expr]]
     outputs: sp.Matrix
 
-    def expanded(self) -> sp.Matrix:
-        """The outputs with every intermediate substituted (for checks on small robots only)."""
-        values: dict = {}
-        for s, e in self.assignments:
-            values[s] = e.xreplace(values)
-        return self.outputs.xreplace(values)
-
 
 class _Recorder:
     def __init__(self):

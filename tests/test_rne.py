@@ -126,11 +126,11 @@ def test_probe_identities_exact():
 def test_probe_falls_back_to_floats_for_inexact_numbers():
     spec, sym, programs = _programs(ROBOTS / "twisted_arm.toml")
     outputs = [*programs["com"].outputs]
-    pts, exact = probe.points(sym, outputs, defs=programs["com"].assignments)
+    pts, exact = probe.points_for(sym, outputs, defs=programs["com"].assignments)
     has_float = any(e.atoms(sp.Float) for _, e in programs["com"].assignments)
     assert has_float and not exact and isinstance(pts[0], probe.FloatPoint)
     _, sym2, programs2 = _programs(ROBOTS / "planar2r.toml")
-    assert probe.points(sym2, [*programs2["com"].outputs], defs=programs2["com"].assignments)[1]
+    assert probe.points_for(sym2, [*programs2["com"].outputs], defs=programs2["com"].assignments)[1]
 
 
 def _copy(d, **changes):
