@@ -46,6 +46,10 @@ def main(argv=None) -> int:
     print(f"scara-sym bench: measuring{' (quick)' if args.quick else ' (30-60 s on a quiet machine)'}...", file=sys.stderr,
           flush=True)
     try:
+        if args.cpp:  # loaded once: the C++ loop's model comes from the same Robot
+            import scara_sym
+
+            args.robot = scara_sym.load(args.robot)
         res = measure(args.robot, quick=args.quick, points=args.points, repeat=args.repeat,
                       pinocchio=not args.no_pinocchio, rtb=not args.no_rtb, sim=not args.no_sim, progress=progress)
     except ScaraSymError as e:
