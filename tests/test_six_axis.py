@@ -13,9 +13,9 @@ Two kinds of check:
   energy, one state at a time and as a batch; and numerical IK (`robot.ik_numeric(T, q0, mask=[1]*6)`)
   converging from a perturbed start.
 
-The second kind derives both robot files once per test session (measured on this project's
-2-core machine after the writer fixes: Puma 560 about 36 s in all, the UR20 about 45 s); marked
-slow, still run by default and in CI. To skip them locally: SCARA_SYM_TEST_SIX_AXIS=0; with a
+The second kind derives the three robot files once per test session (the Puma 560 and the UR20
+in about 15 s of CPU each, the Panda about 50 s: its kinematics and 7-joint Coriolis closed forms);
+marked slow, still run by default and in CI. To skip them locally: SCARA_SYM_TEST_SIX_AXIS=0; with a
 persistent cache the derivation is paid once:
     SCARA_SYM_CACHE=~/.cache/scara_sym pytest tests/test_six_axis.py
 
@@ -205,7 +205,9 @@ def test_puma560_deviations_leave_the_toolbox_dynamics_unchanged():
 def _derived(name):
     """(Robot, spec, seconds to load): derived into the session's cache on first use."""
     t0 = time.perf_counter()
-    robot = scara_sym.load(FILES[name])
+    # the Panda through CasADi's interpreter: compiling its 70,000-instruction Coriolis C would take
+    # minutes of gcc, and what is checked here is the closed forms, not the compiler
+    robot = scara_sym.load(FILES[name], backend="interpreted" if name == "panda" else None)
     seconds = time.perf_counter() - t0
     print(f"\n{name}: derived and loaded in {seconds:.1f} s; manifest derivation_seconds = "
           f"{robot.manifest.get('derivation_seconds')}; instructions {robot.manifest.get('instructions')}")
