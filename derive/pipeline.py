@@ -29,7 +29,7 @@ import secrets
 import shutil
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import sympy as sp
@@ -38,21 +38,21 @@ from scara_sym.errors import DerivationError, GeneratedCodeError
 from scara_sym.spec import RobotSpec, read_robot
 from scara_sym.version import VERSION
 
-from . import quantities
-from .canonical import reduce_trig
-from . import base_parameters
+from . import base_parameters, formulation, quantities
 from .base_parameters import BaseSet, derive_base_parameters
-from .dynamics import Dynamics, derive_dynamics
+from .probe import check_derivation
+from .dynamics import Dynamics, derive_dynamics, friction
 from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
 from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
+from .rne import FORMS, Program, derive_mass_program, derive_rne
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
 from .regressor import Regressor, derive_regressor
 
 #: manifest fields that depend on the run, not on the input (left out of byte comparisons)
-VOLATILE_FIELDS = ("derivation_seconds", "total_seconds")
+VOLATILE_FIELDS = ("derivation_seconds", "total_seconds", "stage_seconds", "stage_cpu_seconds")
 
 
 @dataclass
@@ -66,6 +66,28 @@ class Derivation:
     seconds: float
     reg: Regressor | None = None
     base: BaseSet | None = None
+    #: the recursive Newton-Euler programs by form (derive/rne.py), and which formulation writes the
+    #: inverse dynamics with the instruction counts that decided it (derive/formulation.py)
+    programs: dict = field(default_factory=dict)
+    formulation: dict = field(default_factory=dict)
+    #: seconds per stage, in order (progress output and manifest)
+    stages: dict = field(default_factory=dict)
+    stages_cpu: dict = field(default_factory=dict)  # the same in CPU seconds of this process
+
+    #: the Newton-Euler programs of M by form (derive/rne.py, derive_mass_program)
+    mass_programs: dict = field(default_factory=dict)
+
+    @property
+    def torque_program(self) -> Program | None:
+        """The Newton-Euler program that writes the inverse dynamics, or None (the Lagrangian closed form)."""
+        form = self.formulation.get("inverse_dynamics", "lagrangian")
+        return self.programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
+
+    @property
+    def mass_program(self) -> Program | None:
+        """The Newton-Euler program that writes M(q), or None (the Lagrangian closed form)."""
+        form = self.formulation.get("mass_matrix", "lagrangian")
+        return self.mass_programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
 
     def closed_forms(self) -> dict[str, list[sp.Matrix]]:
         """The closed form of each quantity, keyed by its name in the table (derive/quantities.py):
@@ -75,11 +97,11 @@ class Derivation:
             "fk": [k.tool_pose],
             "link_frames": list(k.world_frames()[:n + 1]),
             "jacobian": [k.jacobian],
-            "mass_matrix": [d.M],
+            "mass_matrix": [self.mass_program.outputs if self.mass_program else d.M],
             "coriolis": [d.C],
             "gravity_torque": [d.G],
             "friction_torque": [d.F],
-            "inverse_dynamics": [d.tau],
+            "inverse_dynamics": [self.torque_program.outputs if self.torque_program else d.tau],
             "kinetic_energy": [sp.Matrix([[d.kinetic]])],
             "potential_energy": [sp.Matrix([[d.potential]])],
             "regressor": [self.reg.Y],
@@ -113,8 +135,10 @@ class Derivation:
             if got != shapes:
                 raise DerivationError(f"{self.spec.name}: the closed form of {q.name} has outputs of shapes {got}, "
                                       f"its row in derive/quantities.py {dict(zip(names, shapes))}")
+            chosen = {"inverse_dynamics": self.torque_program, "mass_matrix": self.mass_program}.get(q.name)
+            program = chosen.assignments if chosen else ()
             out.append(Builder(q.name, q.summary(), [a.name for a in q.inputs], list(zip(names, mats)),
-                               collect=q.name not in _NOT_TRIG_POLYNOMIALS))
+                               collect=q.name not in _NOT_TRIG_POLYNOMIALS and not program, program=program))
         return out
 
 
@@ -127,86 +151,144 @@ def _progress_default(msg: str) -> None:
     print(f"  [derive] {msg}", file=sys.stderr, flush=True)
 
 
+class _Stages:
+    """Times the stages of a derivation: `mark(key, message)` ends the stage `key`, prints the message
+    with its seconds, and keeps them (Derivation.stages, the manifest's stage_seconds)."""
+
+    #: derive_dynamics' progress messages -> stage keys
+    KEYS = (("mass matrix", "mass_matrix"), ("Coriolis", "coriolis"), ("gravity", "gravity"),
+            ("parameters grouped", "grouping"), ("inverse dynamics:", "formulation"))
+
+    def __init__(self, progress):
+        self.progress, self.seconds, self.cpu = progress, {}, {}
+        self.start()
+
+    def mark(self, key: str | None, msg: str) -> None:
+        now, cpu = time.perf_counter(), time.process_time()
+        if key is None:
+            key = next((k for prefix, k in self.KEYS if msg.startswith(prefix)), "other")
+        self.seconds[key] = round(self.seconds.get(key, 0.0) + now - self.t, 3)
+        self.cpu[key] = round(self.cpu.get(key, 0.0) + cpu - self.c, 3)
+        self.t, self.c = now, cpu
+        self.progress(f"{msg} ({now - self._start:.2f} s, cpu {cpu - self._cpu:.2f} s)")
+
+    def start(self) -> "_Stages":
+        self._start = self.t = time.perf_counter()
+        self._cpu = self.c = time.process_time()
+        return self
+
+
 def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_default, check: bool = True) -> Derivation:
-    """Run the symbolic stages for a validated robot; `check` runs the identities of `check_derivation`."""
+    """Run the symbolic stages for a validated robot; `check` runs the identities of `check_derivation`.
+    Each stage's message ends with the seconds since the start; Derivation.stages keeps each stage's time."""
     t0 = time.perf_counter()
     if robot_text is None:
         robot_text = Path(spec.source).read_bytes()
+    st = _Stages(progress)
     progress(f"{spec.name}: {spec.n} joints ({spec.joint_types}), {spec.convention_text}")
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
-    progress("link frames, tool pose and geometric Jacobian")
-    dyn = derive_dynamics(kin, progress=progress)
-    reg = derive_regressor(kin, progress=progress)
-    base = derive_base_parameters(reg, spec.gravity, sym.consts, progress=progress)
-    ik = derive_scara_ik(kin)
-    progress("closed-form inverse kinematics: " + (f"SCARA family ({spec.joint_types}), two elbow branches"
-                                                     if ik else "not a SCARA-family chain, numerical IK only"))
-    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=ik, seconds=0.0, reg=reg, base=base)
+    st.mark("kinematics", "link frames, tool pose and geometric Jacobian")
+    F = friction(sym)
+    programs = {form: derive_rne(kin, F, form) for form in FORMS}
+    st.mark("newton_euler", "recursive Newton-Euler programs of the inverse dynamics: "
+            + ", ".join(f"{form} {len(p.assignments)} steps" for form, p in programs.items()))
+    choice: dict = {}
+
+    def decide(tr, tau, F):
+        counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p), "inverse_dynamics",
+                                                                     ["q", "qd", "qdd"], spec, sym)
+                  for form, p in programs.items()}
+        best = min(counts.values())
+        bound = formulation.ring_terms(spec, sym, tr, tau)
+        if bound >= formulation.CLOSE * best:  # far: the Lagrangian form's lower bound is enough
+            counts["lagrangian_lower_bound"] = bound
+        else:
+            counts["lagrangian_estimate"] = formulation.ring_count(spec, sym, tr, tau, F)
+        choice.update(counts=counts)
+        st.mark("formulation", "instruction counts of the inverse dynamics: "
+                + ", ".join(f"{k} {v}" for k, v in counts.items()))
+        return counts.get("lagrangian_estimate", bound) < formulation.CLOSE * best  # close: count it as written
+
+    dyn = derive_dynamics(kin, progress=lambda msg: st.mark(None, msg), decide=decide)
+    counts = choice["counts"]
+    if dyn.tau is not None:
+        b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", dyn.tau)])
+        counts["lagrangian"] = formulation.builder_count(_builder_text(sym, dyn, b), "inverse_dynamics",
+                                                         ["q", "qd", "qdd"], spec, sym, dyn.groups.order)
+    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
+    chosen = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+    d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=None, seconds=0.0,
+                   programs=programs, formulation={"inverse_dynamics": chosen, "forward_dynamics_torque": chosen,
+                                                   "instructions": dict(sorted(counts.items()))})
+    st.mark("formulation", f"inverse dynamics: {chosen} ({counts[chosen]} CasADi instructions; "
+            + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k != chosen) + ")")
+    _choose_mass_matrix(d)
+    st.mark("formulation", f"mass matrix: {d.formulation['mass_matrix']} ("
+            + ", ".join(f"{k} {v}" for k, v in d.formulation["mass_matrix_instructions"].items()) + ")")
+    d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
+    d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
+                                    progress=lambda msg: st.mark("base_parameters", msg))
+    d.ik = derive_scara_ik(kin)
+    st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
+        f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
     if check:
-        check_derivation(d)
-        progress("symbolic checks passed: M symmetric, dM/dt - 2C skew-symmetric, tau = M qdd + C qd + G + F")
+        how = check_derivation(d)
+        st.mark("checks", f"checks passed ({how}): M symmetric, dM/dt - 2C skew-symmetric, "
+                "tau = M qdd + C qd + G + F for every formulation")
     d.seconds = time.perf_counter() - t0
+    d.stages, d.stages_cpu = dict(st.seconds), dict(st.cpu)
     return d
 
 
-def check_derivation(d: Derivation) -> None:
-    """Refuse a derivation whose M is not symmetric, whose dM/dt - 2C is not skew-symmetric, or
-    whose tau is not M qdd + C qd + G + F. All three are checked symbolically (exactly)."""
-    sym, dyn, n = d.sym, d.dyn, d.spec.n
-    variables = [*sym.q, *sym.qd, *sym.qdd]
-    for r in range(n):
-        for c in range(r + 1, n):
-            if sp.expand(dyn.M[r, c] - dyn.M[c, r]) != 0:
-                raise DerivationError(f"{d.spec.name}: M is not symmetric at ({r + 1}, {c + 1})")
-    M, C = dyn.M, dyn.C
-    dMdt = sp.zeros(n, n)
-    for i in range(n):
-        dMdt += M.diff(sym.q[i]) * sym.qd[i]
-    S = dMdt - 2 * C
-    probe = _Probe(d)
-    for r in range(n):
-        for c in range(r, n):
-            residual = probe.residual(reduce_trig(S[r, c] + S[c, r], variables), M)
-            if residual:
-                raise DerivationError(f"{d.spec.name}: dM/dt - 2C is not skew-symmetric at ({r + 1}, {c + 1}): "
-                                      f"S + S^T = {residual:.3g} at a random state")
-    qd, qdd = sp.Matrix(sym.qd), sp.Matrix(sym.qdd)
-    diff = (M * qdd + C * qd + dyn.G + dyn.F - dyn.tau).applyfunc(sp.expand)
-    for k, e in enumerate(diff):
-        residual = probe.residual(e, M)
-        if residual:
-            raise DerivationError(f"{d.spec.name}: tau_{k + 1} differs from (M qdd + C qd + G + F)_{k + 1} "
-                                  f"by {residual:.3g} at a random state")
+def _choose_mass_matrix(d: Derivation) -> None:
+    """M by the Lagrangian closed form or a Newton-Euler program (derive_mass_program), whichever is fewer
+    CasADi instructions with the robot file's numbers; the Lagrangian form is counted as written when a
+    lower bound of it (one addition per non-zero term) comes within formulation.CLOSE of the program."""
+    spec, sym, dyn, n = d.spec, d.sym, d.dyn, d.spec.n
+    d.mass_programs = {form: derive_mass_program(d.kin, form) for form in FORMS}
+    counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p, "mass_matrix"), "mass_matrix",
+                                                                 ["q"], spec, sym)
+              for form, p in d.mass_programs.items()}
+    best = min(counts.values())
+    values = {s: float(v) for s, v in zip(sym.params, spec.params())}
+    values.update({s: float(v) for s, v in sym.consts.items()})
+    values.update({s: float(e.xreplace(values)) for s, e in dyn.groups.order})
+
+    def coefficient(term) -> float:  # the term's number times its parameters and groups
+        v = 1.0
+        for f in sp.Mul.make_args(term):
+            base, ex = f.as_base_exp()
+            if f.is_Number:
+                v *= float(f)
+            elif base in values:
+                v *= values[base] ** int(ex)
+        return v
+
+    bound = sum(max(0, sum(1 for t in sp.Add.make_args(dyn.M[r, c]) if coefficient(t) != 0.0) - 1)
+                for r in range(n) for c in range(r, n))
+    if bound >= formulation.CLOSE * best:
+        counts["lagrangian_lower_bound"] = bound
+    else:
+        counts["lagrangian"] = formulation.builder_count(builder_text(d, "mass_matrix", lagrangian=True),
+                                                         "mass_matrix", ["q"], spec, sym, dyn.groups.order)
+    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
+    d.formulation["mass_matrix"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+    d.formulation["mass_matrix_instructions"] = dict(sorted(counts.items()))
 
 
-class _Probe:
-    """Decides whether an expression that should vanish does. Exactly zero is the rule; a robot
-    with float constants (a twist of 0.3 rad) leaves round-off terms, accepted when they are
-    below 1e-9 of the size of M at random states."""
+def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str:
+    """The builder source of a Newton-Euler program (the inverse dynamics or M, as the module writes it)."""
+    inputs = ["q", "qd", "qdd"] if name == "inverse_dynamics" else ["q"]
+    b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
+                          {s: i for i, s in enumerate(sym.params)}, {})
 
-    def __init__(self, d: Derivation, samples: int = 3, seed: int = 0):
-        import random
 
-        rng = random.Random(seed)
-        sym = d.sym
-        free = [*sym.q, *sym.qd, *sym.qdd, *sym.params, *sym.consts]
-        self.points = []
-        for _ in range(samples):
-            pt = {s: sp.Float(rng.uniform(0.5, 1.5)) for s in free}
-            pt.update({k: e.xreplace(pt) for k, e in d.dyn.groups.order})  # groups are functions of p
-            self.points.append(pt)
-
-    def residual(self, e: sp.Expr, M: sp.Matrix) -> float:
-        if e == 0:
-            return 0.0
-        if getattr(self, "_scales", None) is None or self._scaled is not M:
-            self._scaled = M  # the size of M at each point, computed once
-            self._scales = [1.0 + max(abs(float(x.xreplace(pt))) for x in M) for pt in self.points]
-        worst = 0.0
-        for pt, scale in zip(self.points, self._scales):
-            worst = max(worst, abs(float(e.xreplace(pt))) / scale)
-        return worst if worst > 1e-9 else 0.0
+def _builder_text(sym, dyn, b: Builder) -> str:
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
+                          {s: i for i, s in enumerate(sym.params)},
+                          {s: i for i, (s, _) in enumerate(dyn.groups.order)})
 
 
 def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int = 0) -> None:
@@ -246,8 +328,11 @@ def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int 
 # writers
 
 
-def module_source(d: Derivation, command: str) -> str:
+def module_source(d: Derivation, command: str, sources: dict | None = None) -> str:
+    """The generated module's text; `sources`: builder sources already made (name -> text, by
+    `builder_text`, e.g. in worker processes), the others are made here."""
     spec, sym = d.spec, d.sym
+    sources = sources or {}
     names = {s: s.name for s in sym.params}
     printer = CasadiPrinter(names)
     param_index = {s: i for i, s in enumerate(sym.params)}
@@ -279,11 +364,69 @@ def module_source(d: Derivation, command: str) -> str:
     out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
-        out.append("\n\n" + builder_source(b, printer, unpack, param_index, group_index))
+        text = sources[b.name] if b.name in sources else builder_source(b, printer, unpack, param_index, group_index)
+        out.append("\n\n" + text)
     out.append(RUNTIME_HELPERS)
     out.append(signatures_source(quantities.rows(closed_form_ik=d.ik is not None), spec.n))
     out.append(RUNTIME_FACTORY)
     return "".join(out)
+
+
+def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
+    """The source of one builder of the generated module (as module_source writes it); `lagrangian`:
+    the Lagrangian closed form's builder whatever the formulation chosen."""
+    sym = d.sym
+    if lagrangian:
+        forms = {"mass_matrix": d.dyn.M, "inverse_dynamics": d.dyn.tau}
+        row = quantities.quantity(name)
+        b = Builder(name, row.summary(), [a.name for a in row.inputs], [(row.output_names(d.spec.n)[0], forms[name])])
+    else:
+        b = next(b for b in d.builders if b.name == name)
+    unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
+                          {s: i for i, s in enumerate(sym.params)},
+                          {s: i for i, (s, _) in enumerate(d.dyn.groups.order)})
+
+
+# -- writer work in worker processes ------------------------------------------------------------
+# The largest builders (sympy's CSE of C and M) and equations.md are independent pieces of text: on
+# a machine with more than one core they are made by forked worker processes (which inherit the
+# derivation: nothing big is pickled) while this process writes the rest. Same text either way.
+
+#: builders made in a worker when the derivation is large enough to pay for it
+_WORKER_BUILDERS = ("coriolis", "mass_matrix", "kinetic_energy", "inverse_dynamics")
+_JOB: list = []  # the derivation and command the forked workers read
+
+
+def _job_builder(name: str) -> str:
+    return builder_text(_JOB[0], name)
+
+
+def _job_equations() -> str:
+    return equations_markdown(_JOB[0], _JOB[1])
+
+
+def _children_cpu() -> float:
+    """CPU seconds of this process's finished child processes (the workers), 0 where unknown."""
+    try:
+        import resource
+    except ImportError:
+        return 0.0
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _worker_pool(d: Derivation):
+    """A pool of two forked workers for a derivation of five or more joints on a machine with two
+    or more cores (None otherwise: the writers run here). SCARA_SYM_WORKERS=0 switches them off."""
+    import multiprocessing
+
+    if (d.spec.n < 5 or (os.cpu_count() or 1) < 2 or os.environ.get("SCARA_SYM_WORKERS", "") == "0"
+            or "fork" not in multiprocessing.get_all_start_methods()):
+        return None
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork"))
 
 
 def ik_geometry_source(d: Derivation) -> str:
@@ -355,26 +498,40 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     for gone in remove_leftovers(target):
         progress(f"removed {gone}, left behind by a run that was stopped")
     t_write = time.perf_counter()
+    st = _Stages(progress)
     tmp = _make_temporary(target)
+    pool = _worker_pool(d)
+    children0 = _children_cpu()
     try:
-        src = module_source(d, command)
+        jobs = {}
+        if pool is not None:
+            _JOB[:] = [d, command]
+            jobs["equations"] = pool.submit(_job_equations)
+            heavy = [b.name for b in d.builders if b.name in _WORKER_BUILDERS and not b.program]
+            jobs.update({name: pool.submit(_job_builder, name) for name in heavy})
+        sources = {name: job.result() for name, job in jobs.items() if name != "equations"}
+        src = module_source(d, command, sources)
         (tmp / f"{spec.name}.py").write_text(src)
         (tmp / "robot.toml").write_bytes(d.robot_text)
-        progress("python module written")
+        st.mark("python_module", "python module written")
         mod = _import_file(tmp / f"{spec.name}.py", f"_scara_sym_gen_{spec.name}")
         num = mod.functions()
         par = mod.parametric_functions()
         check_functions(spec, num)
-        progress("Functions built and checked: M positive definite, forward dynamics inverts inverse dynamics")
+        st.mark("functions_checked", "Functions built and checked: M positive definite, forward dynamics inverts inverse dynamics")
         allf = {**num, **{k + "_p": v for k, v in par.items()}}
         write_c(allf, tmp, spec.name, header)
-        progress("C source and header written")
+        st.mark("c_source", "C source and header written")
         from .c_writer import write_embedded_c
 
         embedded = write_embedded_c(num, tmp, spec.name, header, spec)
-        progress("embedded C, self-test and test vectors written")
-        (tmp / "equations.md").write_text(equations_markdown(d, command))
-        progress("equations written")
+        st.mark("embedded_c", "embedded C, self-test and test vectors written")
+        equations = jobs["equations"].result() if "equations" in jobs else equations_markdown(d, command)
+        if pool is not None:  # done: their CPU time counts once they have exited
+            pool.shutdown(wait=True)
+            st.cpu["workers"] = round(_children_cpu() - children0, 3)
+        (tmp / "equations.md").write_text(equations)
+        st.mark("equations", "equations written")
         manifest = {
             "generated_by": f"scara-sym {VERSION}",
             "regenerate": command,
@@ -389,9 +546,12 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
             "instructions": {k: int(f.n_instructions()) for k, f in num.items()},
             "instructions_parametric": {k: int(f.n_instructions()) for k, f in par.items()},
             "parameter_groups": len(d.dyn.groups.order),
+            "formulation": d.formulation,
             "embedded_c": embedded,
             "derivation_seconds": round(d.seconds, 3),  # the symbolic stages
             "total_seconds": round(d.seconds + time.perf_counter() - t_write, 3),  # with the writers
+            "stage_seconds": {**d.stages, **st.seconds},  # each stage's time, derivation then writers
+            "stage_cpu_seconds": {**d.stages_cpu, **st.cpu},  # the same in CPU time (other work on the machine aside)
         }
         for fn in sorted(p.name for p in tmp.iterdir()):
             manifest["files"][fn] = hashlib.sha256((tmp / fn).read_bytes()).hexdigest()
@@ -407,6 +567,10 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+            _JOB.clear()
 
 
 # ---------------------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ from sympy.printing.str import StrPrinter
 
 from scara_sym.errors import DerivationError
 
+from .canonical import collect_trig
 from .dynamics import StepNeg, StepPos
 
 HEADER = '''\
@@ -130,6 +131,18 @@ class CasadiPrinter(StrPrinter):
             out = f"ca.fmax({out}, {self._print(a)})"
         return out
 
+    #: sums longer than this are printed as parenthesised chunks: Python's compiler recurses once per
+    #: operator of a flat `a + b + ...` and gives up near a thousand (the Coriolis terms of a 7-axis arm)
+    LONG_SUM = 256
+
+    def _print_Add(self, expr, order=None):
+        args = list(expr.args)
+        if len(args) <= self.LONG_SUM:
+            return super()._print_Add(expr, order=order)
+        chunks = [args[i:i + self.LONG_SUM] for i in range(0, len(args), self.LONG_SUM)]
+        return " + ".join("(" + super(CasadiPrinter, self)._print_Add(sp.Add(*c, evaluate=False), order=order) + ")"
+                          for c in chunks)
+
     def _print_Abs(self, expr):
         return f"abs({self._print(expr.args[0])})"
 
@@ -157,28 +170,18 @@ class CasadiPrinter(StrPrinter):
         return f"{self.parenthesize(b, 100)}**{self._print(e)}"
 
 
-def _collect_trig(e: sp.Expr) -> sp.Expr:
-    """Terms grouped by their trigonometric factor, in one pass over the (already expanded) sum:
-    sum_m trig_m * (sum of its coefficients), so each trig monomial is multiplied once."""
-    if not e.atoms(sp.sin, sp.cos):
-        return e
-    groups: dict = {}
-    for term in sp.Add.make_args(e):
-        trig, rest = [], []
-        for f in sp.Mul.make_args(term):
-            (trig if isinstance(f.as_base_exp()[0], (sp.sin, sp.cos)) else rest).append(f)
-        key = sp.Mul(*trig)
-        groups.setdefault(key, []).append(sp.Mul(*rest))
-    return sp.Add(*[k * sp.Add(*v) for k, v in sorted(groups.items(), key=lambda kv: sp.default_sort_key(kv[0]))])
+#: terms grouped by their trigonometric factor, so each trig monomial is multiplied once (derive/canonical.py)
+_collect_trig = collect_trig
 
 
 class Builder:
     """One quantity's closed form: inputs used, CSE'd assignments, output entries."""
 
     def __init__(self, name: str, doc: str, inputs: list[str], outputs: list[tuple[str, sp.Matrix]],
-                 collect: bool = True):
+                 collect: bool = True, program=()):
         self.name, self.doc, self.inputs, self.outputs = name, doc, inputs, outputs
         self.collect = collect  # group by trigonometric factors (pays for polynomial closed forms, not for IK)
+        self.program = list(program)  # assignments (symbol, expr) written before the outputs (derive/rne.py)
 
 
 def signatures_source(table, n: int) -> str:
@@ -210,6 +213,7 @@ def builder_source(b: Builder, printer: CasadiPrinter, unpack: dict[str, list[sp
                 e = mat[r, c]
                 flat.append(_collect_trig(e) if collect and b.collect else e)
     repl, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), order="canonical")
+    repl = [*b.program, *repl]  # a straight-line program's assignments come first
     used: set[sp.Symbol] = set()
     for _, e in repl:
         used |= e.free_symbols
