@@ -212,7 +212,11 @@ def builder_source(b: Builder, printer: CasadiPrinter, unpack: dict[str, list[sp
             for c in range(mat.shape[1]):
                 e = mat[r, c]
                 flat.append(_collect_trig(e) if collect and b.collect else e)
-    repl, reduced = sp.cse(flat, symbols=sp.numbered_symbols("x"), order="canonical")
+    # the temporaries' names must not be a name the program uses (a general frame's length x2, say):
+    # sympy's cse skips only the names in the expressions it reduces
+    taken = {t.name for s, e in b.program for t in (s, *e.free_symbols)}
+    temps = (t for t in sp.numbered_symbols("x") if t.name not in taken)
+    repl, reduced = sp.cse(flat, symbols=temps, order="canonical")
     repl = [*b.program, *repl]  # a straight-line program's assignments come first
     used: set[sp.Symbol] = set()
     for _, e in repl:

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .kinematics import Kinematics, rot_x, rot_z
+from .kinematics import Kinematics, rot_x, rot_y, rot_z
 
 #: prefix of the program's intermediate symbols
 PREFIX = "rne"
@@ -77,8 +77,11 @@ def _add(*vs):
     return [sp.Add(*xs) for xs in zip(*vs)]
 
 
+_ROTATIONS = {"Rx": rot_x, "Ry": rot_y, "Rz": rot_z}
+
+
 def _rotation(kind: str, val) -> sp.Matrix:
-    return (rot_x(val) if kind == "Rx" else rot_z(val))[:3, :3]
+    return _ROTATIONS[kind](val)[:3, :3]
 
 
 def _apply(R: sp.Matrix, v) -> list:
@@ -90,7 +93,17 @@ def _apply_t(R: sp.Matrix, v) -> list:
 
 
 def _offset(kind: str, val) -> list:
-    return [val, 0, 0] if kind == "Tx" else [0, 0, val]
+    return _along(kind, val)
+
+
+def _along(kind: str, val) -> list:
+    """val along the factor's coordinate axis ("Tx", "Ry", ...: its last letter)."""
+    v = [sp.Integer(0)] * 3
+    v[_AXES.index(kind[1])] = val
+    return v
+
+
+_AXES = "xyz"
 
 
 def _inertia(sym, i):
@@ -186,20 +199,21 @@ def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: i
     for i in range(n):
         for kind, val in kin.steps[i]:
             j = joint_of(val)
-            if kind in ("Rx", "Rz"):
+            if j is not None:  # the joint's own factor: its rate and acceleration along the factor's axis
+                sign = sp.diff(val, sym.q[j])  # +-1 (a general frame may turn the other way)
+                rate, acc = _along(kind, sign * qd[j]), _along(kind, sign * qdd[j])
+            if kind[0] == "R":
                 R = _rotation(kind, val)
                 w, wd, a = rec.vec(_apply_t(R, w)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
                 if j is not None:
-                    qdj, qddj = qd[j], qdd[j]
-                    wd = rec.vec([wd[0] + w[1] * qdj, wd[1] - w[0] * qdj, wd[2] + qddj])
-                    w = [w[0], w[1], rec.let(w[2] + qdj)]
+                    wd = rec.vec(_add(wd, _cross(w, rate), acc))
+                    w = rec.vec(_add(w, rate))
             else:
                 p = _offset(kind, val)
                 wp = _cross(w, p)
                 a = rec.vec(_add(a, _cross(wd, p), _cross(w, wp)))
                 if j is not None:
-                    qdj, qddj = qd[j], qdd[j]
-                    a = rec.vec([a[0] + 2 * w[1] * qdj, a[1] - 2 * w[0] * qdj, a[2] + qddj])
+                    a = rec.vec(_add(a, [2 * x for x in _cross(w, rate)], acc))
         link_state.append((w, wd, a))
 
     # each link's own wrench about its frame's origin
@@ -215,14 +229,15 @@ def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: i
         nn = rec.vec(_add(nn, own[i][1]))
         for kind, val in reversed(kin.steps[i]):
             j = joint_of(val)
-            if kind in ("Rx", "Rz"):
+            k = _AXES.index(kind[1])
+            if kind[0] == "R":
                 if j is not None and spec.joints[j].type == "revolute":
-                    tau[j] = nn[2]
+                    tau[j] = sp.diff(val, sym.q[j]) * nn[k]
                 R = _rotation(kind, val)
                 f, nn = rec.vec(_apply(R, f)), rec.vec(_apply(R, nn))
             else:
                 if j is not None and spec.joints[j].type == "prismatic":
-                    tau[j] = f[2]
+                    tau[j] = sp.diff(val, sym.q[j]) * f[k]
                 p = _offset(kind, val)
                 nn = rec.vec(_add(nn, _cross(p, f)))
     return tau
