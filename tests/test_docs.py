@@ -104,7 +104,9 @@ EXTRA = {"scara_sym.cartesian": ["cartesian_line", "CartesianPath"],
          "scara_sym.spec": ["read_robot", "parse_robot", "RobotSpec", "Joint", "Motor", "LINK_PARAMS", "GLOBAL_PARAMS",
                             "JOINT_UNITS", "UNIT_KINDS"],
          "scara_sym.protocols": ["RobotLike"],
-         "scara_sym.checks": ["per_joint", "state_vector"]}
+         "scara_sym.checks": ["per_joint", "state_vector"],
+         "scara_sym.spec_text": ["robot_toml", "toml_string", "toml_number", "toml_vector", "toml_comment",
+                                 "motor_table"]}
 
 
 def test_api_names_every_exported_name():

@@ -27,6 +27,7 @@ import numpy as np
 
 from ..spec import Motor, inertia_problem, rpy_matrix
 from ..spec_frames import rpy_of, transform
+from ..spec_text import motor_table, toml_number, toml_string, toml_vector
 from .reader import UJoint, UrdfError, UrdfModel
 
 MOVING = ("revolute", "continuous", "prismatic")
@@ -328,29 +329,12 @@ def _motor(model: UrdfModel, j: UJoint, given: dict) -> Motor:
 # ---------------------------------------------------------------------------------------------
 # the robot file's text
 
-def toml_string(s: str) -> str:
-    """A TOML basic string holding `s` exactly (quotes, backslashes and control characters escaped)."""
-    out = ['"']
-    for ch in s:
-        o = ord(ch)
-        if ch in '"\\':
-            out.append("\\" + ch)
-        elif o < 0x20 or o == 0x7F or 0xD800 <= o <= 0xDFFF:
-            out.append(f"\\u{o:04X}" if o < 0xD800 else "\\uFFFD")
-        else:
-            out.append(ch)
-    return "".join(out) + '"'
-
-
 def _num(x: float) -> str:
-    x = float(x)
-    if math.isinf(x):
-        return "inf" if x > 0 else "-inf"
-    return repr(x + 0.0)
+    return toml_number(x, infinite=True)
 
 
 def _vec(v) -> str:
-    return "[" + ", ".join(_num(x) for x in v) + "]"
+    return toml_vector(v, infinite=True)
 
 
 def _robot_file(model: UrdfModel, name: str, base: str, tip: str, joints, tool: np.ndarray, motors: dict,
@@ -394,12 +378,7 @@ def _robot_file(model: UrdfModel, name: str, base: str, tip: str, joints, tool: 
                   f"inertia = {_vec(body.inertia)}"]
         if body.inertia_rpy != (0.0, 0.0, 0.0):
             lines.append(f"inertia_rpy = {_vec(body.inertia_rpy)}")
-        fields = [f"Jm = {_num(motor.Jm)}", f"G = {_num(motor.G)}", f"B = {_num(motor.B)}", f"Tc = {_vec(motor.Tc)}"]
-        if math.isfinite(motor.peak_torque):
-            fields.append(f"peak_torque = {_num(motor.peak_torque)}")
-        if math.isfinite(motor.max_speed):
-            fields.append(f"max_speed = {_num(motor.max_speed)}")
-        lines.append("motor = { " + ", ".join(fields) + " }")
+        lines.append(motor_table(motor))
     for n in notices:
         lines.insert(3, "# note: " + "".join(ch if ch.isprintable() else "?" for ch in " ".join(n.split())))
     return "\n".join(lines) + "\n"
