@@ -721,7 +721,7 @@ _RENAME_EXCHANGE = 2
 _renameat2 = None
 
 
-def _exchange(a: Path, b: Path) -> bool:
+def exchange(a: Path, b: Path) -> bool:
     """Swap the folders at paths a and b in one step (Linux renameat2 with RENAME_EXCHANGE).
     False when this system or file system cannot (then nothing happened)."""
     global _renameat2
@@ -751,7 +751,7 @@ def _swap_in(tmp: Path, target: Path) -> None:
     if not target.exists():
         os.replace(tmp, target)
         return
-    if _exchange(tmp, target):
+    if exchange(tmp, target):
         shutil.rmtree(tmp, ignore_errors=True)  # now the previous content
         return
     old = target.with_name(f".{target.name}.old-{os.getpid()}-{secrets.token_hex(4)}")
@@ -764,7 +764,7 @@ def _swap_in(tmp: Path, target: Path) -> None:
     shutil.rmtree(old, ignore_errors=True)
 
 
-def _masked_manifest(path: Path) -> dict:
+def masked_manifest(path: Path) -> dict:
     m = json.loads(path.read_text())
     for k in VOLATILE_FIELDS:
         m.pop(k, None)
@@ -779,7 +779,7 @@ def same_content(a: Path, b: Path) -> bool:
         return False
     for fn in fa:
         if fn == "manifest.json":
-            if _masked_manifest(a / fn) != _masked_manifest(b / fn):
+            if masked_manifest(a / fn) != masked_manifest(b / fn):
                 return False
         elif (a / fn).read_bytes() != (b / fn).read_bytes():
             return False

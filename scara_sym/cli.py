@@ -50,7 +50,7 @@ def _progress(msg: str) -> None:
     print(f"  [derive] {msg}", file=sys.stderr, flush=True)
 
 
-def _default_generated_dir() -> Path:
+def default_generated_dir() -> Path:
     """The package's folder of the default robot's generated code."""
     import scara_sym.generated
 
@@ -69,7 +69,7 @@ def cmd_derive(args) -> int:
     if args.robot is None:
         robot_file = default_robot_file()
         if args.out is None:
-            out_dir = _default_generated_dir()
+            out_dir = default_generated_dir()
             command = "scara-sym derive"  # as in the committed manifest: the files stay byte-identical
             force = True  # the package's own folder of the default robot, from the package's own file
         else:

@@ -254,7 +254,7 @@ def test_derive_default_reproduces_the_committed_files(monkeypatch, tmp_path, ca
     from scara_sym.derive.pipeline import same_content
 
     target = tmp_path / "scara_tutorial"
-    monkeypatch.setattr(cli, "_default_generated_dir", lambda: target)
+    monkeypatch.setattr(cli, "default_generated_dir", lambda: target)
     assert cli.main(["derive"]) == 0
     assert same_content(target, _committed_dir())
     assert json.loads((target / "manifest.json").read_text())["regenerate"] == "scara-sym derive"
@@ -262,7 +262,7 @@ def test_derive_default_reproduces_the_committed_files(monkeypatch, tmp_path, ca
 
 
 def test_default_target_is_the_package_folder():
-    assert cli._default_generated_dir() == _committed_dir()
+    assert cli.default_generated_dir() == _committed_dir()
 
 
 def test_derive_without_output_writes_under_generated(monkeypatch, tmp_path, capsys):

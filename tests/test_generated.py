@@ -40,7 +40,7 @@ def _diff(a: Path, b: Path) -> list[str]:
         if not (pa.exists() and pb.exists()):
             bad.append(f"{fn}: only in one folder")
         elif fn == "manifest.json":
-            ma, mb = pipeline._masked_manifest(pa), pipeline._masked_manifest(pb)
+            ma, mb = pipeline.masked_manifest(pa), pipeline.masked_manifest(pb)
             if ma != mb:
                 bad.append(f"manifest.json: {sorted(k for k in ma if ma.get(k) != mb.get(k))} differ")
         elif pa.read_bytes() != pb.read_bytes():
