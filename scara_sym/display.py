@@ -81,11 +81,17 @@ def dh_table(robot: Robot) -> str:
     lines.append(_table(header, rows, align="r" * (len(header) - 2) + "ll"))
     lines.append("  lengths in m, angles in rad; revolute: theta_j = q_j + offset_j, "
                  "prismatic: d_j = q_j + offset_j")
+    return "\n".join(lines + _base_and_tool(spec))
+
+
+def _base_and_tool(spec) -> list[str]:
+    """The base and tool transforms, each when it is not the identity."""
+    out = []
     if not _is_identity(spec.base):
-        lines.append("  base (world <- frame 0):\n" + _matrix(spec.base))
+        out.append("  base (world <- frame 0):\n" + _matrix(spec.base))
     if not _is_identity(spec.tool):
-        lines.append(f"  tool (frame {spec.n} <- tool):\n" + _matrix(spec.tool))
-    return "\n".join(lines)
+        out.append(f"  tool (frame {spec.n} <- tool):\n" + _matrix(spec.tool))
+    return out
 
 
 def frames_table(robot: Robot) -> str:
@@ -103,11 +109,7 @@ def frames_table(robot: Robot) -> str:
         lines.append(f"  {spec.description}")
     lines.append(_table(header, rows, align="rlllrrll"))
     lines.append("  lengths in m, angles in rad; rpy = [roll, pitch, yaw] about the fixed axes x, y, z (URDF's)")
-    if not _is_identity(spec.base):
-        lines.append("  base (world <- frame 0):\n" + _matrix(spec.base))
-    if not _is_identity(spec.tool):
-        lines.append(f"  tool (frame {spec.n} <- tool):\n" + _matrix(spec.tool))
-    return "\n".join(lines)
+    return "\n".join(lines + _base_and_tool(spec))
 
 
 def dynamics_table(robot: Robot) -> str:
