@@ -42,6 +42,7 @@ import sympy as sp
 
 from scara_sym.errors import DerivationError
 
+from .canonical import ring_value
 from .regressor import STANDARD_PARAMS, Regressor
 
 #: the order in which columns are preferred as base parameters (kept when independent): the friction
@@ -108,24 +109,12 @@ def _vectors(reg: Regressor, zero_gravity: list[int]) -> list[dict]:
     return out
 
 
-def _evaluate(c, point: tuple) -> float:
-    """A ring element at a point of its generators (floats)."""
-    total = 0.0
-    for exps, coeff in c.terms():
-        t = float(coeff)
-        for x, e in zip(point, exps):
-            if e:
-                t *= x ** e
-        total += t
-    return total
-
-
 def _numeric(vectors: list[dict], rows: list, point: tuple) -> np.ndarray:
     index = {r: i for i, r in enumerate(rows)}
     W = np.zeros((len(rows), len(vectors)))
     for k, vec in enumerate(vectors):
         for key, c in vec.items():
-            W[index[key], k] = _evaluate(c, point)
+            W[index[key], k] = ring_value(c, point)
     return W
 
 

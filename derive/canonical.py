@@ -306,3 +306,16 @@ class TrigRing:
                 key = tuple(base)
                 out[key] = out[key] + factor if key in out else factor
         return self.reduce(out)
+
+
+def ring_value(c, point) -> float:
+    """A polynomial-ring element (its terms(): exponent tuples and coefficients) at a point of its
+    generators, in floats."""
+    total = 0.0
+    for exps, coeff in c.terms():
+        t = float(coeff)
+        for x, e in zip(point, exps):
+            if e:
+                t *= x ** e
+        total += t
+    return total

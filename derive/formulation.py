@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import sympy as sp
 
+from .canonical import ring_value
+
 #: a Lagrangian estimate below CLOSE x the best program's count is refined to the written count
 CLOSE = 2.0
 
@@ -100,14 +102,7 @@ def _numeric_coefficients(spec, sym, tr):
 
     def coeff(c):
         if c not in memo:
-            total = 0.0
-            for mon, co in c.terms():
-                t = float(co)
-                for v, e in zip(ring_values, mon):
-                    if e:
-                        t *= v ** e
-                total += t
-            memo[c] = total
+            memo[c] = ring_value(c, ring_values)
         return memo[c]
 
     return coeff
