@@ -1,11 +1,10 @@
 """The UR5-class (6 joints) and Panda-class (7 joints, a prismatic finger branch below the chosen
 tip, held at q = 0) URDF files: imported, derived once per session (load() caches by content hash)
 and compared with Pinocchio's reading of the same files on 50 random states, every quantity to
-1e-12. Slow: the UR5-class derivation takes about a minute, the Panda-class one 5-14 minutes today
-(issue 14 speeds the derivation up), so the Panda test runs only with SCARA_SYM_BIG_ARMS=1."""
+1e-12. Slow (marked, run in CI): the UR5-class derivation takes about 20 s, the Panda-class one
+about 2 minutes on a 2-core machine (its inverse dynamics by the Newton-Euler program)."""
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -39,8 +38,6 @@ def test_ur5_like_agrees_with_pinocchio(ur5):
     assert all(v <= 1e-12 for v in worst.values()), worst
 
 
-@pytest.mark.skipif(os.environ.get("SCARA_SYM_BIG_ARMS") != "1",
-                    reason="the 7-joint derivation takes 5-14 minutes today: set SCARA_SYM_BIG_ARMS=1")
 def test_panda_like_agrees_with_pinocchio_with_the_fingers_held(panda):
     assert panda.joint_types == "RRRRRRR"
     ref = UrdfPinocchio(HERE / "panda_like.urdf", "panda_hand", lock=("panda_finger_joint1", "panda_finger_joint2"))
