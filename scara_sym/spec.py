@@ -384,7 +384,7 @@ def inertia_problem(inertia, point_mass_ok: bool = False) -> str | None:
     return None
 
 
-def check_inertia(rd: "_Reader", where: str, inertia: tuple[float, ...]) -> None:
+def check_inertia(rd: "TableReader", where: str, inertia: tuple[float, ...]) -> None:
     problem = inertia_problem(inertia)
     if problem:
         raise rd.fail(where, f"inertia {list(inertia)} {problem}")
@@ -434,8 +434,10 @@ def _key_hint(key: str, allowed: set[str], level: str) -> str:
     return f" (did you mean {lower[close[0]]!r}?)" if close else ""
 
 
-class _Reader:
-    """Checks one value at a time and raises RobotFileError naming file, place, field and value."""
+class TableReader:
+    """Checks one value of a TOML table at a time and raises RobotFileError naming file, place, field
+    and value. Another file format's reader (the study file's) subclasses it and returns its own error
+    from `fail`."""
 
     def __init__(self, source: str):
         self.source = source
@@ -583,7 +585,7 @@ _MIXING = ("a robot file uses one form for all its joints, because a D-H row is 
            "then `scara-sym import-urdf` converts a D-H file), or every joint as a D-H row")
 
 
-def _form(rd: "_Reader", jts: list, given: str) -> str:
+def _form(rd: "TableReader", jts: list, given: str) -> str:
     """The file's convention: "modified" or "standard" (D-H rows) or "frames" (origin + axis), from the
     `convention` key (`given`, "" when absent) and the joints' fields; one form for all joints."""
     kinds = []
@@ -612,7 +614,7 @@ def _form(rd: "_Reader", jts: list, given: str) -> str:
     return given or "modified"
 
 
-def _frame(rd: "_Reader", jt: dict, where: str) -> "Frame":
+def _frame(rd: "TableReader", jt: dict, where: str) -> "Frame":
     """A general joint's origin = { xyz, rpy } (default zeros) and its unit axis (required)."""
     origin = jt.get("origin", {})
     if not isinstance(origin, dict):
@@ -649,7 +651,7 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     An angle (alpha, theta, a revolute offset or qlim) beyond 2 pi gives a RobotFileWarning
     (probably degrees); it is warned about only when the whole file is valid.
     """
-    rd = _Reader(source)
+    rd = TableReader(source)
     raw = text.encode() if isinstance(text, str) else bytes(text)
     try:
         decoded = raw.decode("utf-8")

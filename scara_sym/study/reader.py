@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import RobotFileError
-from ..spec import PARAM_RULES, RobotSpec, parse_robot
+from ..spec import PARAM_RULES, RobotSpec, TableReader, parse_robot
 from .errors import StudyError, StudyFileError
 
 __all__ = ["StudyError", "StudyFileError", "Study", "Variable", "Sampling", "CatalogueMotor", "JointChoice", "Task",
@@ -155,9 +155,8 @@ class Study:
 
 # -- reading --------------------------------------------------------------------------------------
 
-class _Reader:
-    def __init__(self, source: str):
-        self.source = source
+class _Reader(TableReader):
+    """The robot file's reader (string, and the source it names) with the study file's error and checks."""
 
     def fail(self, where: str, msg: str) -> StudyFileError:
         return StudyFileError(f"{self.source}: {where}: {msg}")
@@ -206,18 +205,6 @@ class _Reader:
             raise self.fail(f"{where}.{key}", f"expected a whole number, got {type(v).__name__} {v!r}")
         if v < minimum:
             raise self.fail(f"{where}.{key}", f"must be >= {minimum}, got {v}")
-        return v
-
-    def string(self, table: dict, key: str, where: str, default=None, choices=None) -> str:
-        if key not in table:
-            if default is None:
-                raise self.fail(where, f"missing field '{key}' (a string)")
-            return default
-        v = table[key]
-        if not isinstance(v, str):
-            raise self.fail(f"{where}.{key}", f"expected a string, got {type(v).__name__} {v!r}")
-        if choices is not None and v not in choices:
-            raise self.fail(f"{where}.{key}", f"expected one of {', '.join(map(repr, choices))}, got {v!r}")
         return v
 
     def vector(self, table: dict, key: str, where: str, length: int | None = None, default=None, **rules) -> tuple:
