@@ -33,13 +33,12 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from scara_sym.spec import STANDARD_PARAMS  # one joint's block of pi, in order
+
 from .canonical import TrigRing
 from .dynamics import StepNeg, StepPos
 from .kinematics import Kinematics, link_jacobians
 
-#: one joint's block of pi (scara_sym.parameters.STANDARD_PARAMS, repeated here: derive/ does not
-#: import the runtime; tests/test_regressor.py holds the two equal)
-STANDARD_PARAMS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz", "Ia", "Fv", "Fc", "Fo")
 #: the friction entries: their basis functions in row j (the sign and the step are not polynomials)
 SIGN, MOVING = "sign", "moving"
 

@@ -29,10 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import InputError, RobotFileError
-from .spec import LINK_PARAMS, RobotSpec, inertia_problem
+from .spec import LINK_PARAMS, STANDARD_PARAMS, RobotSpec, inertia_problem
 
-#: one joint's block of pi, in order (the name of entry k of joint j is STANDARD_PARAMS[k] + str(j))
-STANDARD_PARAMS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz", "Ia", "Fv", "Fc", "Fo")
 #: the inertial (rigid-body) entries of a block: the first ten
 INERTIAL_PARAMS = STANDARD_PARAMS[:10]
 #: what each entry is, for messages and documentation

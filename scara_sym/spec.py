@@ -35,6 +35,10 @@ IDENTITY4 = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0), (
 
 #: the order of one joint's dynamic parameters in the parameter vector p
 LINK_PARAMS = ("m", "rx", "ry", "rz", "Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz", "Jm", "G", "B", "Tc_pos", "Tc_neg")
+#: one joint's block of the standard (identification) parameters pi, in order, all at the link side:
+#: m, m c, the inertia about the link frame's origin, G^2 Jm, G^2 B, Coulomb Fc and offset Fo
+#: (scara_sym.parameters; derive/regressor.py writes the regressor's columns in this order)
+STANDARD_PARAMS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz", "Ia", "Fv", "Fc", "Fo")
 #: parameters after the joints' blocks
 GLOBAL_PARAMS = ("gx", "gy", "gz")
 
