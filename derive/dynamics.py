@@ -49,6 +49,7 @@ class Dynamics:
     tau: sp.Matrix | None  # M qdd + C qd + G + F (None: not grouped, another formulation writes it)
     groups: ParameterGroups
     ring: tuple = ()  # (TrigRing, the polynomials of tau - F): the Lagrangian torque before grouping
+    christoffel: list = ()  # C's entries as TrigRing polynomials (rows), before grouping
 
     def lagrangian_tau(self) -> sp.Matrix:
         """tau = M qdd + C qd + G + F in closed form (grouped on first use when the derivation did not)."""
@@ -154,4 +155,4 @@ def derive_dynamics(kin: Kinematics, progress=lambda msg: None, decide=None) -> 
     KEg, Vg = grouped(KE), grouped(Vd)
     progress(f"parameters grouped: {len(groups.order)} groups")
     return Dynamics(M=Mg, C=Cg, G=Gg, F=F, kinetic=KEg, potential=Vg, tau=taug, groups=groups,
-                    ring=(tr, tau))
+                    ring=(tr, tau), christoffel=C)

@@ -168,8 +168,47 @@ class Kinematics:
 
 
 def tidy(e: sp.Expr) -> sp.Expr:
-    """Expanded, then sums of angle products folded (cos q1 cos q2 - sin q1 sin q2 -> cos(q1 + q2))."""
-    return TR10i(sp.expand(e))
+    """Expanded, then sums of angle products folded (cos q1 cos q2 - sin q1 sin q2 -> cos(q1 + q2)).
+
+    sympy's TR10i tries every pair of terms (seconds for an entry of a seven-joint arm's frame);
+    `_may_fold` first rules out, cheaply, the sums where no pair can fold, which TR10i would return
+    as they are."""
+    e = sp.expand(e)
+    return TR10i(e) if _may_fold(e) else e
+
+
+def _may_fold(e: sp.Expr) -> bool:
+    """False when TR10i cannot change the expanded sum e: it folds a pair of terms g A and g B, g their
+    common factor, only when A and B are a number times one or two sines or cosines (power 1) of the
+    same angles, so the two terms have the same non-trigonometric factors. True (TR10i decides) when
+    such a pair exists or when e holds a radical (TR10i's sqrt(3) : 1 rule takes single factors)."""
+    if not e.is_Add:
+        return e.has(sp.Add) and any(_may_fold(a) for a in e.args if a.is_Add)
+    if any(p.is_number and not p.exp.is_Integer for p in e.atoms(sp.Pow)):
+        return True
+    groups: dict = {}
+    for term in e.args:
+        trig, rest = {}, []
+        for f in sp.Mul.make_args(term):
+            base, ex = f.as_base_exp()
+            if isinstance(base, (sp.sin, sp.cos)):
+                trig[base] = trig.get(base, 0) + ex
+            elif not f.is_number:
+                rest.append(f)
+        groups.setdefault(frozenset(rest) if len(set(rest)) == len(rest) else tuple(sorted(map(str, rest))),
+                          []).append(trig)
+    for trigs in groups.values():
+        for i, a in enumerate(trigs):
+            for b in trigs[i + 1:]:
+                ra = {f: x - b.get(f, 0) for f, x in a.items() if x != b.get(f, 0) and x > b.get(f, 0)}
+                rb = {f: x - a.get(f, 0) for f, x in b.items() if x != a.get(f, 0) and x > a.get(f, 0)}
+                if not (1 <= len(ra) <= 2 and 1 <= len(rb) <= 2):
+                    continue
+                if any(x != 1 for x in (*ra.values(), *rb.values())):
+                    continue
+                if {f.args[0] for f in ra} == {f.args[0] for f in rb}:
+                    return True
+    return False
 
 
 def derive_kinematics(spec: RobotSpec, sym: Symbols) -> Kinematics:

@@ -46,7 +46,7 @@ from .equations import equations_markdown
 from .inverse_kinematics import ScaraIK, derive_scara_ik
 from .kinematics import Kinematics, Symbols, derive_kinematics, make_symbols
 from .module_template import RUNTIME_FACTORY, RUNTIME_HELPERS
-from .rne import FORMS, Program, derive_mass_program, derive_rne
+from .rne import FORMS, Program, derive_coriolis_program, derive_mass_program, derive_rne
 from .python_writer import (Builder, CasadiPrinter, builder_source, header_text, regenerate_command, safe_command,
                             safe_name, signatures_source)
 from .regressor import Regressor, derive_regressor
@@ -76,12 +76,22 @@ class Derivation:
 
     #: the Newton-Euler programs of M by form (derive/rne.py, derive_mass_program)
     mass_programs: dict = field(default_factory=dict)
+    #: the Newton-Euler programs of the Christoffel C by form (derive/rne.py, derive_coriolis_program)
+    coriolis_programs: dict = field(default_factory=dict)
+    #: builder sources made while deriving (name -> text, as module_source writes it): the writer reuses them
+    sources: dict = field(default_factory=dict)
 
     @property
     def torque_program(self) -> Program | None:
         """The Newton-Euler program that writes the inverse dynamics, or None (the Lagrangian closed form)."""
         form = self.formulation.get("inverse_dynamics", "lagrangian")
         return self.programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
+
+    @property
+    def coriolis_program(self) -> Program | None:
+        """The Newton-Euler program that writes C(q, qd), or None (the Lagrangian closed form)."""
+        form = self.formulation.get("coriolis", "lagrangian")
+        return self.coriolis_programs.get(form.removeprefix("newton_euler_")) if form != "lagrangian" else None
 
     @property
     def mass_program(self) -> Program | None:
@@ -98,7 +108,7 @@ class Derivation:
             "link_frames": list(k.world_frames()[:n + 1]),
             "jacobian": [k.jacobian],
             "mass_matrix": [self.mass_program.outputs if self.mass_program else d.M],
-            "coriolis": [d.C],
+            "coriolis": [self.coriolis_program.outputs if self.coriolis_program else d.C],
             "gravity_torque": [d.G],
             "friction_torque": [d.F],
             "inverse_dynamics": [self.torque_program.outputs if self.torque_program else d.tau],
@@ -135,7 +145,8 @@ class Derivation:
             if got != shapes:
                 raise DerivationError(f"{self.spec.name}: the closed form of {q.name} has outputs of shapes {got}, "
                                       f"its row in derive/quantities.py {dict(zip(names, shapes))}")
-            chosen = {"inverse_dynamics": self.torque_program, "mass_matrix": self.mass_program}.get(q.name)
+            chosen = {"inverse_dynamics": self.torque_program, "mass_matrix": self.mass_program,
+                      "coriolis": self.coriolis_program}.get(q.name)
             program = chosen.assignments if chosen else ()
             out.append(Builder(q.name, q.summary(), [a.name for a in q.inputs], list(zip(names, mats)),
                                collect=q.name not in _NOT_TRIG_POLYNOMIALS and not program, program=program))
@@ -226,12 +237,18 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     _choose_mass_matrix(d)
     st.mark("formulation", f"mass matrix: {d.formulation['mass_matrix']} ("
             + ", ".join(f"{k} {v}" for k, v in d.formulation["mass_matrix_instructions"].items()) + ")")
+    pending = _start_coriolis(d)
+    st.mark("formulation", "Coriolis matrix: Newton-Euler programs counted ("
+            + ", ".join(f"{k} {v}" for k, v in pending[0].items()) + ")")
     d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
     d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
                                     progress=lambda msg: st.mark("base_parameters", msg))
     d.ik = derive_scara_ik(kin)
     st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
         f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
+    _finish_coriolis(d, *pending)
+    st.mark("formulation", f"Coriolis matrix: {d.formulation['coriolis']} ("
+            + ", ".join(f"{k} {v}" for k, v in d.formulation["coriolis_instructions"].items()) + ")")
     if check:
         how = check_derivation(d)
         st.mark("checks", f"checks passed ({how}): M symmetric, dM/dt - 2C skew-symmetric, "
@@ -270,16 +287,59 @@ def _choose_mass_matrix(d: Derivation) -> None:
     if bound >= formulation.CLOSE * best:
         counts["lagrangian_lower_bound"] = bound
     else:
-        counts["lagrangian"] = formulation.builder_count(builder_text(d, "mass_matrix", lagrangian=True),
-                                                         "mass_matrix", ["q"], spec, sym, dyn.groups.order)
+        text = builder_text(d, "mass_matrix", lagrangian=True)
+        counts["lagrangian"] = formulation.builder_count(text, "mass_matrix", ["q"], spec, sym, dyn.groups.order)
     ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
     d.formulation["mass_matrix"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
     d.formulation["mass_matrix_instructions"] = dict(sorted(counts.items()))
+    if d.formulation["mass_matrix"] == "lagrangian":
+        d.sources["mass_matrix"] = text  # the writer's builder: made once
+
+
+def _start_coriolis(d: Derivation):
+    """C by the Lagrangian closed form (the Christoffel symbols of M) or a Newton-Euler program
+    (derive_coriolis_program: the same matrix), whichever is fewer CasADi instructions, as for M. The
+    programs are counted here; the Lagrangian form is counted as written (sympy's CSE, the writer's
+    largest piece of work) only when its lower bound comes within formulation.CLOSE of the best
+    program, and then in a worker process while the derivation goes on (`_finish_coriolis`).
+    Returns (counts, pool, future)."""
+    spec, sym, dyn = d.spec, d.sym, d.dyn
+    d.coriolis_programs = {form: derive_coriolis_program(d.kin, form) for form in FORMS}
+    counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p, "coriolis"), "coriolis",
+                                                                 ["q", "qd"], spec, sym)
+              for form, p in d.coriolis_programs.items()}
+    tr = dyn.ring[0]
+    bound = formulation.ring_terms(spec, sym, tr, [c for row in dyn.christoffel for c in row])
+    if bound >= formulation.CLOSE * min(counts.values()):
+        counts["lagrangian_lower_bound"] = bound
+        return counts, None, None
+    pool = _worker_pool(d, workers=1)
+    if pool is None:
+        return counts, None, None
+    _JOB[:] = [d, None]
+    return counts, pool, pool.submit(_job_lagrangian, "coriolis")
+
+
+def _finish_coriolis(d: Derivation, counts: dict, pool, future) -> None:
+    try:
+        if "lagrangian_lower_bound" not in counts:
+            text = future.result() if future is not None else builder_text(d, "coriolis", lagrangian=True)
+            counts["lagrangian"] = formulation.builder_count(text, "coriolis", ["q", "qd"], d.spec, d.sym,
+                                                             d.dyn.groups.order)
+    finally:
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+            _JOB.clear()
+    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
+    d.formulation["coriolis"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+    d.formulation["coriolis_instructions"] = dict(sorted(counts.items()))
+    if d.formulation["coriolis"] == "lagrangian":
+        d.sources["coriolis"] = text
 
 
 def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str:
     """The builder source of a Newton-Euler program (the inverse dynamics or M, as the module writes it)."""
-    inputs = ["q", "qd", "qdd"] if name == "inverse_dynamics" else ["q"]
+    inputs = [a.name for a in quantities.quantity(name).inputs]
     b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
                           {s: i for i, s in enumerate(sym.params)}, {})
@@ -377,7 +437,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
     the Lagrangian closed form's builder whatever the formulation chosen."""
     sym = d.sym
     if lagrangian:
-        forms = {"mass_matrix": d.dyn.M, "inverse_dynamics": d.dyn.tau}
+        forms = {"mass_matrix": d.dyn.M, "inverse_dynamics": d.dyn.tau, "coriolis": d.dyn.C}
         row = quantities.quantity(name)
         b = Builder(name, row.summary(), [a.name for a in row.inputs], [(row.output_names(d.spec.n)[0], forms[name])])
     else:
@@ -402,6 +462,10 @@ def _job_builder(name: str) -> str:
     return builder_text(_JOB[0], name)
 
 
+def _job_lagrangian(name: str) -> str:
+    return builder_text(_JOB[0], name, lagrangian=True)
+
+
 def _job_equations() -> str:
     return equations_markdown(_JOB[0], _JOB[1])
 
@@ -416,8 +480,8 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _worker_pool(d: Derivation):
-    """A pool of two forked workers for a derivation of five or more joints on a machine with two
+def _worker_pool(d: Derivation, workers: int = 2):
+    """A pool of `workers` forked workers for a derivation of five or more joints on a machine with two
     or more cores (None otherwise: the writers run here). SCARA_SYM_WORKERS=0 switches them off."""
     import multiprocessing
 
@@ -426,7 +490,7 @@ def _worker_pool(d: Derivation):
         return None
     from concurrent.futures import ProcessPoolExecutor
 
-    return ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
 
 
 def ik_geometry_source(d: Derivation) -> str:
@@ -507,9 +571,10 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
         if pool is not None:
             _JOB[:] = [d, command]
             jobs["equations"] = pool.submit(_job_equations)
-            heavy = [b.name for b in d.builders if b.name in _WORKER_BUILDERS and not b.program]
+            heavy = [b.name for b in d.builders if b.name in _WORKER_BUILDERS and not b.program
+                     and b.name not in d.sources]
             jobs.update({name: pool.submit(_job_builder, name) for name in heavy})
-        sources = {name: job.result() for name, job in jobs.items() if name != "equations"}
+        sources = {**d.sources, **{name: job.result() for name, job in jobs.items() if name != "equations"}}
         src = module_source(d, command, sources)
         (tmp / f"{spec.name}.py").write_text(src)
         (tmp / "robot.toml").write_bytes(d.robot_text)

@@ -289,7 +289,8 @@ def points_for(sym, exprs, defs=(), count: int = 2, seed: int = 0):
 def check_derivation(d, points: int = 2) -> str:
     """Refuse a derivation whose M is not symmetric, whose dM/dt - 2C is not skew-symmetric, or
     where M qdd + C qd + G + F differs from a formulation of tau: the Lagrangian closed form (when
-    grouped) and every recursive Newton-Euler program, an independent derivation of the same torque.
+    grouped) and every recursive Newton-Euler program, an independent derivation of the same torque;
+    the Newton-Euler programs of M and of C must give the Lagrangian M and C entry by entry.
 
     M's symmetry is structural (the same expression). The identities are checked at `points`
     random points (derive/probe.py): in exact arithmetic modulo the prime 2^61 - 1 on the torus
@@ -344,6 +345,16 @@ def check_derivation(d, points: int = 2) -> str:
                     if differ(got, M[r][c]):
                         raise DerivationError(f"{name}: M_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
                                               "from the Lagrangian M: " + show(got, M[r][c]))
+        for form, prog in getattr(d, "coriolis_programs", {}).items():
+            local = pt.fork()
+            for s, e in prog.assignments:
+                local.define(s, e)
+            for r in range(n):
+                for c in range(n):
+                    got = local.value(prog.outputs[r, c])
+                    if differ(got, C[r][c]):
+                        raise DerivationError(f"{name}: C_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
+                                              "from the Lagrangian (Christoffel) C: " + show(got, C[r][c]))
         forms = {f"newton_euler_{form}": prog for form, prog in d.programs.items()}
         if dyn.tau is not None:
             forms["lagrangian"] = None

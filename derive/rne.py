@@ -180,14 +180,8 @@ def derive_mass_program(kin: Kinematics, form: str = "com") -> Program:
 def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: int = 0) -> list:
     """The rigid-body joint torques of the Newton-Euler recursion for joint rates `qd` and accelerations
     `qdd` (symbols or numbers), with gravity or without; joints before `first` are not needed."""
-    sym, spec, n = kin.sym, kin.spec, kin.sym.n
-
-    def joint_of(val):
-        """The joint whose variable the factor's value carries, or None (a constant factor)."""
-        for i, qi in enumerate(sym.q):
-            if sp.sympify(val).has(qi):
-                return i
-        return None
+    sym, n = kin.sym, kin.sym.n
+    joint_of = lambda val: _joint_of(sym, val)  # noqa: E731
 
     # forward: motion of each frame, in its own coordinates
     Rb = kin.base[:3, :3]
@@ -220,8 +214,22 @@ def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: i
     own = []
     for i, (w, wd, a) in enumerate(link_state):
         own.append((_wrench_com if form == "com" else _wrench_origin)(rec, sym, i, w, wd, a))
+    return _backward(rec, kin, own, first)
 
-    # backward: the wrench of links i..n, down to each joint
+
+def _joint_of(sym, val):
+    """The joint whose variable a factor's value carries, or None (a constant factor)."""
+    for i, qi in enumerate(sym.q):
+        if sp.sympify(val).has(qi):
+            return i
+    return None
+
+
+def _backward(rec, kin: Kinematics, own: list, first: int = 0) -> list:
+    """The backward pass: the wrench of links i..n (own[i]: link i's (f, n) about its frame's origin),
+    down to each joint's torque, for the joints from `first` on."""
+    sym, spec, n = kin.sym, kin.spec, kin.sym.n
+    joint_of = lambda val: _joint_of(sym, val)  # noqa: E731
     tau = [None] * n
     f, nn = [sp.Integer(0)] * 3, [sp.Integer(0)] * 3
     for i in reversed(range(first, n)):
@@ -241,3 +249,104 @@ def _recursion(rec, kin: Kinematics, form: str, qd, qdd, gravity: bool, first: i
                 p = _offset(kind, val)
                 nn = rec.vec(_add(nn, _cross(p, f)))
     return tau
+
+
+def derive_coriolis_program(kin: Kinematics, form: str = "com") -> Program:
+    """The Christoffel matrix C(q, qd) of docs/conventions.md (C_kj = sum_i Gamma_kij qd_i, Gamma the
+    Christoffel symbols of M) by the same recursion, column by column.
+
+    With qdd = 0 and no gravity the recursion gives h(qd) = C qd, a quadratic form in qd:
+    h_k(u) = sum_ij Gamma_kij u_i u_j, Gamma_kij symmetric in i, j. Its polarisation, the symmetric
+    bilinear form B(u, v) = sum_ij Gamma_kij u_i v_j, is the recursion with every product of two
+    velocity-linear quantities x(u) * y(u) replaced by (x(u) * y(v) + x(v) * y(u)) / 2 (`_bilinear`);
+    column j of C is B(qd, e_j). So this is C itself, not another factorisation of C qd: dM/dt - 2C
+    stays skew-symmetric (the derivation checks both against the Lagrangian C). Column j needs the
+    links from j on forward (before it the unit rate e_j moves nothing) and the whole chain backward;
+    the angular velocities of qd are computed once and shared by the columns."""
+    if form not in FORMS:
+        raise ValueError(f"derive_coriolis_program: form {form!r}, expected one of {FORMS}")
+    sym, n = kin.sym, kin.sym.n
+    rec = _Recorder()
+    path = _velocity_path(rec, kin, sym.qd)
+    columns = [_bilinear(rec, kin, form, path, j) for j in range(n)]
+    return Program(assignments=rec.assignments,
+                   outputs=sp.Matrix(n, n, lambda r, c: rec.let(columns[c][r])))
+
+
+def _velocity_path(rec, kin: Kinematics, qd) -> dict:
+    """The angular velocity of rates `qd` at each factor of the chain: (link, factor) -> (omega after
+    the factor's rotation, before its joint's rate is added; omega after the factor)."""
+    sym = kin.sym
+    w = [sp.Integer(0)] * 3
+    out = {}
+    for i in range(sym.n):
+        for idx, (kind, val) in enumerate(kin.steps[i]):
+            j = _joint_of(sym, val)
+            before = w
+            if kind[0] == "R":
+                w = before = rec.vec(_apply_t(_rotation(kind, val), w))
+                if j is not None:
+                    w = rec.vec(_add(w, _along(kind, sp.diff(val, sym.q[j]) * qd[j])))
+            out[i, idx] = (before, w)
+    return out
+
+
+def _bilinear(rec, kin: Kinematics, form: str, path: dict, col: int) -> list:
+    """B(qd, e_col) of `derive_coriolis_program`: column `col` of C. Velocity-linear quantities come in
+    pairs (u: the rates qd, `path`; v: the unit rate of joint `col`), the quadratic ones (omega', a,
+    the wrenches) as their symmetric bilinear forms; the backward pass is linear."""
+    sym, n = kin.sym, kin.sym.n
+    zero = [sp.Integer(0)] * 3
+
+    def sym2(x_u, y_v, x_v, y_u):  # (x(u) x y(v) + x(v) x y(u)) / 2
+        return [(s + t) / 2 for s, t in zip(_cross(x_u, y_v), _cross(x_v, y_u))]
+
+    def dot(x, y):
+        return sp.Add(*[s * t for s, t in zip(x, y)])
+
+    def sym_ww(x, wu, wv):  # (wu x (wv x x) + wv x (wu x x)) / 2 = (wv (wu.x) + wu (wv.x)) / 2 - x (wu.wv)
+        pu, pv, uv = rec.let(dot(wu, x)), rec.let(dot(wv, x)), rec.let(dot(wu, wv))
+        return [(v * pu + u * pv) / 2 - c * uv for u, v, c in zip(wu, wv, x)]
+
+    wv, wd, a = zero, zero, zero
+    own = [(zero, zero)] * n
+    for i in range(col, n):
+        for idx, (kind, val) in enumerate(kin.steps[i]):
+            j = _joint_of(sym, val)
+            wu_before, wu = path[i, idx]
+            if kind[0] == "R":
+                R = _rotation(kind, val)
+                wv, wd, a = rec.vec(_apply_t(R, wv)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
+                if j is not None:
+                    sign = sp.diff(val, sym.q[j])
+                    rate_u = _along(kind, sign * sym.qd[j])
+                    rate_v = _along(kind, sign * (1 if j == col else 0))
+                    wd = rec.vec(_add(wd, sym2(wu_before, rate_v, wv, rate_u)))
+                    wv = rec.vec(_add(wv, rate_v))
+            else:
+                p = _offset(kind, val)
+                a = rec.vec(_add(a, _cross(wd, p), sym_ww(p, wu, wv)))
+                if j is not None:
+                    sign = sp.diff(val, sym.q[j])
+                    rate_u = _along(kind, sign * sym.qd[j])
+                    rate_v = _along(kind, sign * (1 if j == col else 0))
+                    a = rec.vec(_add(a, [2 * x for x in sym2(wu, rate_v, wv, rate_u)]))
+        wu = path[i, len(kin.steps[i]) - 1][1]
+        m = sym.link(i, "m")
+        r = [sym.link(i, k) for k in ("rx", "ry", "rz")]
+        if form == "com":  # a_c = a + w' x r + w x (w x r), f = m a_c, n = I_c w' + w x I_c w + r x f
+            Ic = _inertia(sym, i)
+            ac = rec.vec(_add(a, _cross(wd, r), sym_ww(r, wu, wv)))
+            f = rec.vec([m * x for x in ac])
+            nn = rec.vec(_add(_apply(Ic, wd), sym2(wu, rec.vec(_apply(Ic, wv)), wv, rec.vec(_apply(Ic, wu))),
+                              _cross(r, f)))
+        else:  # f = m a + w' x h + w x (w x h), n = I_o w' + w x (I_o w) + h x a
+            h = rec.vec([m * x for x in r])
+            rr = sp.Matrix(r)
+            Io = _inertia(sym, i) + m * ((rr.T * rr)[0, 0] * sp.eye(3) - rr * rr.T)
+            Io = sp.Matrix(3, 3, lambda u, v: rec.let(Io[min(u, v), max(u, v)]))
+            f = rec.vec(_add([m * x for x in a], _cross(wd, h), sym_ww(h, wu, wv)))
+            nn = rec.vec(_add(_apply(Io, wd), sym2(wu, rec.vec(_apply(Io, wv)), wv, rec.vec(_apply(Io, wu))),
+                              _cross(h, a)))
+        own[i] = (f, nn)
+    return [t if t is not None else sp.Integer(0) for t in _backward(rec, kin, own)]
