@@ -200,6 +200,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
     st.mark("kinematics", "link frames, tool pose and geometric Jacobian")
+    regressor_job = _start_regressor(spec, kin)  # in a worker process, beside the dynamics (or None)
     F = friction(sym)
     programs = {form: derive_rne(kin, F, form) for form in FORMS}
     st.mark("newton_euler", "recursive Newton-Euler programs of the inverse dynamics: "
@@ -240,9 +241,12 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     pending = _start_coriolis(d)
     st.mark("formulation", "Coriolis matrix: Newton-Euler programs counted ("
             + ", ".join(f"{k} {v}" for k, v in pending[0].items()) + ")")
-    d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
-    d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
-                                    progress=lambda msg: st.mark("base_parameters", msg))
+    if regressor_job is None:
+        d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
+        d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
+                                        progress=lambda msg: st.mark("base_parameters", msg))
+    else:
+        _finish_regressor(d, st, *regressor_job)
     d.ik = derive_scara_ik(kin)
     st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
         f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
@@ -296,15 +300,62 @@ def _choose_mass_matrix(d: Derivation) -> None:
         d.sources["mass_matrix"] = text  # the writer's builder: made once
 
 
+def _regressor_and_base(spec: RobotSpec, kin: Kinematics, progress) -> tuple[Regressor, BaseSet]:
+    reg = derive_regressor(kin, progress=lambda msg: progress("regressor", msg))
+    base = derive_base_parameters(reg, spec.gravity, kin.sym.consts, progress=lambda msg: progress("base_parameters", msg))
+    return reg, base
+
+
+def _job_regressor():
+    """In a worker: the regressor and the base parameters; returns Y, the parameter names, the base set and
+    the stage messages with their seconds (wall, cpu) since the job started (the canonical columns and their
+    ring stay here: derive_regressor(d.kin) makes them again where wanted)."""
+    spec, kin = _JOB
+    t0, c0, marks = time.perf_counter(), time.process_time(), []
+    reg, base = _regressor_and_base(spec, kin, lambda key, msg: marks.append(
+        (key, msg, time.perf_counter() - t0, time.process_time() - c0)))
+    return reg.Y, reg.names, base, marks
+
+
+def _start_regressor(spec: RobotSpec, kin: Kinematics):
+    """The regressor and base parameters depend on the kinematics alone: for five or more joints on two or
+    more cores they are derived in a forked worker while this process derives the dynamics. (pool, future) or None."""
+    pool = _worker_pool(spec.n, workers=1)
+    if pool is None:
+        return None
+    _JOB[:] = [spec, kin]
+    return pool, pool.submit(_job_regressor)
+
+
+def _finish_regressor(d: Derivation, st: "_Stages", pool, future) -> None:
+    try:
+        Y, names, d.base, marks = future.result()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+        _JOB.clear()
+    d.reg = Regressor(Y=Y, ring=None, columns=[], names=names)
+    st.mark("regressor_wait", "regressor and base parameters from the worker process")
+    last = (0.0, 0.0)
+    for key, msg, wall, cpu in marks:  # the worker's stages, its own times
+        st.seconds[key] = round(st.seconds.get(key, 0.0) + wall - last[0], 3)
+        st.cpu[key] = round(st.cpu.get(key, 0.0) + cpu - last[1], 3)
+        last = (wall, cpu)
+        st.progress(f"{msg} (in a worker process: {wall:.2f} s, cpu {cpu:.2f} s)")
+
+
 def _start_coriolis(d: Derivation):
     """C by the Lagrangian closed form (the Christoffel symbols of M) or a Newton-Euler program
     (derive_coriolis_program: the same matrix), whichever is fewer CasADi instructions, as for M. The
-    programs are counted here; the Lagrangian form is counted as written (sympy's CSE, the writer's
+    program is written in the form (com or origin) whose program of M is the smaller (both follow the same
+    zeros of the robot file: on the Puma 560 and the Panda, counted in both forms, the same form won) and
+    counted here; the Lagrangian form is counted as written (sympy's CSE, the writer's
     largest piece of work) only when its lower bound comes within formulation.CLOSE of the best
     program, and then in a worker process while the derivation goes on (`_finish_coriolis`).
     Returns (counts, pool, future)."""
     spec, sym, dyn = d.spec, d.sym, d.dyn
-    d.coriolis_programs = {form: derive_coriolis_program(d.kin, form) for form in FORMS}
+    mass = d.formulation["mass_matrix_instructions"]
+    form = min(FORMS, key=lambda f: (mass[f"newton_euler_{f}"], FORMS.index(f)))
+    d.coriolis_programs = {form: derive_coriolis_program(d.kin, form)}
     counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p, "coriolis"), "coriolis",
                                                                  ["q", "qd"], spec, sym)
               for form, p in d.coriolis_programs.items()}
@@ -313,7 +364,7 @@ def _start_coriolis(d: Derivation):
     if bound >= formulation.CLOSE * min(counts.values()):
         counts["lagrangian_lower_bound"] = bound
         return counts, None, None
-    pool = _worker_pool(d, workers=1)
+    pool = _worker_pool(d.spec.n, workers=1)
     if pool is None:
         return counts, None, None
     _JOB[:] = [d, None]
@@ -480,12 +531,12 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def _worker_pool(d: Derivation, workers: int = 2):
-    """A pool of `workers` forked workers for a derivation of five or more joints on a machine with two
-    or more cores (None otherwise: the writers run here). SCARA_SYM_WORKERS=0 switches them off."""
+def _worker_pool(n: int, workers: int = 2):
+    """A pool of `workers` forked workers for a derivation of n >= 5 joints on a machine with two
+    or more cores (None otherwise: the work runs here). SCARA_SYM_WORKERS=0 switches them off."""
     import multiprocessing
 
-    if (d.spec.n < 5 or (os.cpu_count() or 1) < 2 or os.environ.get("SCARA_SYM_WORKERS", "") == "0"
+    if (n < 5 or (os.cpu_count() or 1) < 2 or os.environ.get("SCARA_SYM_WORKERS", "") == "0"
             or "fork" not in multiprocessing.get_all_start_methods()):
         return None
     from concurrent.futures import ProcessPoolExecutor
@@ -564,7 +615,7 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     t_write = time.perf_counter()
     st = _Stages(progress)
     tmp = _make_temporary(target)
-    pool = _worker_pool(d)
+    pool = _worker_pool(d.spec.n)
     children0 = _children_cpu()
     try:
         jobs = {}
