@@ -203,11 +203,7 @@ def equations_markdown(d, command: str) -> str:
           "$C_{kj} = \\sum_i \\Gamma_{kij} \\dot q_i$, $\\Gamma_{kij} = \\tfrac12 (\\partial_{q_i} M_{kj} + "
           "\\partial_{q_j} M_{ki} - \\partial_{q_k} M_{ij})$, so $\\dot M - 2C$ is skew-symmetric "
           "(checked symbolically before writing). With this robot's numbers:", ""]
-    for r in range(n):
-        for c in range(n):
-            e = special(dyn.C[r, c])
-            if e != 0:
-                L.append(f"$$C_{{{r + 1}{c + 1}}} = {tex(e)}$$")
+    L += _coriolis_entries(d, special, tex)
     L += [""] + _heading("gravity_torque")
     L += ["$V(q) = -\\sum_i m_i\\, g \\cdot p_{c,i}(q)$ (zero at the world origin), "
           "$G(q) = \\partial V / \\partial q$. With this robot's numbers:", ""]
@@ -228,6 +224,29 @@ def equations_markdown(d, command: str) -> str:
     for s, v in zip(sym.params, spec.params()):
         L.append(f"| ${names[s]}$ | {v:.10g} |")
     return "\n".join(L) + "\n"
+
+
+def _coriolis_entries(d, special, tex) -> list[str]:
+    """C's entries, or where C's closed form lost to the Newton-Euler program by more than
+    formulation.CLOSE (a seven-joint arm: tens of thousands of terms, megabytes of LaTeX that nobody
+    reads and seconds to print) its size instead: it follows from M above by the formula."""
+    n, form = d.spec.n, d.formulation.get("coriolis", "lagrangian")
+    counts = d.formulation.get("coriolis_instructions", {})
+    if form != "lagrangian" and "lagrangian_lower_bound" in counts:
+        terms = sum(len(e) for row in d.dyn.christoffel for e in row)
+        return [f"Not printed entry by entry: the closed form has {terms} terms in the parameters and, with this "
+                "robot's numbers, at least "
+                f"{counts['lagrangian_lower_bound']} CasADi instructions, against {counts[form]} for the "
+                f"Newton-Euler program ({form.replace('_', ' ')}, derive/rne.py: the recursion's polarisation, "
+                "column $j$ of $C$ is $B(\\dot q, e_j)$) that the generated `coriolis` computes; the derivation "
+                "checks the two agree entry by entry. The closed form is the formula above applied to $M$."]
+    out = []
+    for r in range(n):
+        for c in range(n):
+            e = special(d.dyn.C[r, c])
+            if e != 0:
+                out.append(f"$$C_{{{r + 1}{c + 1}}} = {tex(e)}$$")
+    return out
 
 
 def _regressor_section(d) -> list[str]:
