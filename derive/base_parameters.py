@@ -120,6 +120,8 @@ def _numeric(vectors: list[dict], rows: list, point: tuple) -> np.ndarray:
 
 def _greedy(columns: np.ndarray, order: list[int], rtol: float) -> list[int]:
     """Indices (in `order`) of the columns kept: each not in the span of those kept before it."""
+    if columns.shape[0] > 20000:  # columns = Q R, Q orthonormal: R's columns have the same norms and spans, in a
+        columns = np.linalg.qr(columns, mode="r")  # square matrix (7 joints, 33,000 rows: 0.7 s instead of 9 s)
     basis: list[np.ndarray] = []
     kept = []
     for k in order:
