@@ -11,6 +11,7 @@ the numbers are in.
 from __future__ import annotations
 
 from functools import cmp_to_key
+from operator import add as _add_exponents
 
 import sympy as sp
 
@@ -218,11 +219,12 @@ class TrigRing:
         """d in canonical form: every sin(a)^2 replaced by 1 - cos(a)^2, zero terms dropped."""
         out: dict = {}
         stack = list(d.items())
+        pairs = self.pairs
         while stack:
             exps, c = stack.pop()
             if not c:
                 continue
-            for si, ci in self.pairs:
+            for si, ci in pairs:
                 if exps[si] >= 2:
                     a = list(exps)
                     a[si] -= 2
@@ -232,7 +234,7 @@ class TrigRing:
                     stack.append((tuple(b), -c))
                     break
             else:
-                out[exps] = out.get(exps, self.R.zero) + c
+                out[exps] = out[exps] + c if exps in out else c
         return {k: v for k, v in out.items() if v}
 
     @staticmethod
@@ -254,7 +256,7 @@ class TrigRing:
         out: dict = {}
         for ka, va in a.items():
             for kb, vb in b.items():
-                k = tuple(x + y for x, y in zip(ka, kb))
+                k = tuple(map(_add_exponents, ka, kb))
                 v = va * vb
                 out[k] = out[k] + v if k in out else v
         return self.reduce(out)
