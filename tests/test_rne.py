@@ -7,6 +7,8 @@
   a base transform) and the tutorial's SCARA, 1e-12.
 * The modular probe: trigonometric identities hold exactly, a false one fails; a program with one
   Coriolis term dropped, or a Lagrangian C with one entry changed, is refused by check_derivation.
+* The Christoffel C by the polarised recursion (derive_coriolis_program), both forms, against
+  Pinocchio's Christoffel C (tests/pinocchio_ref.py), 1e-12; a C program with one term changed is refused.
 * The tutorial SCARA keeps its Lagrangian inverse dynamics (the manifest records the counts).
 sympy and casadi only; no generated code is written.
 """
@@ -24,7 +26,7 @@ import scara_sym
 from scara_sym.derive import formulation, pipeline, probe
 from scara_sym.derive.dynamics import friction
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols
-from scara_sym.derive.rne import FORMS, Program, derive_mass_program, derive_rne
+from scara_sym.derive.rne import FORMS, Program, derive_coriolis_program, derive_mass_program, derive_rne
 from scara_sym.errors import DerivationError
 from scara_sym.spec import read_robot
 
@@ -74,6 +76,34 @@ def test_mass_program_against_pinocchio_crba(path):
             assert np.array_equal(got, got.T)
             err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
             assert err <= 1e-12, f"{spec.name} ({form}): M differs from Pinocchio's crba by {err:.3g}"
+
+
+@functools.lru_cache(maxsize=None)
+def _coriolis_programs(path: Path):
+    spec = read_robot(path)
+    sym = make_symbols(spec)
+    kin = derive_kinematics(spec, sym)
+    return spec, sym, {form: derive_coriolis_program(kin, form) for form in FORMS}
+
+
+@pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
+def test_coriolis_program_against_pinocchio_christoffel(path):
+    """C(q, qd) by the polarised Newton-Euler columns, both forms, against Pinocchio's Christoffel C
+    (polarisation of its C(q, v) v) and C qd against its nonlinear effects less gravity, 1e-12."""
+    spec, sym, programs = _coriolis_programs(path)
+    ref = pin_ref.PinocchioRef(spec)
+    rng = np.random.default_rng(9)
+    lo, hi = np.array([j.qlim for j in spec.joints]).T
+    for form, prog in programs.items():
+        f = formulation.builder_function(pipeline.program_source(sym, prog, "coriolis"), "coriolis", ["q", "qd"],
+                                         spec, sym)
+        for _ in range(20):
+            q, qd = rng.uniform(lo, hi), rng.standard_normal(spec.n)
+            got, want = np.array(f(q, qd)), ref.coriolis_matrix(q, qd)
+            err = np.abs(got - want).max() / max(1.0, np.abs(want).max())
+            assert err <= 1e-12, f"{spec.name} ({form}): C differs from Pinocchio's Christoffel C by {err:.3g}"
+            cqd = ref.coriolis_times_qd(q, qd)
+            assert np.abs(got @ qd - cqd).max() <= 1e-12 * max(1.0, np.abs(cqd).max())
 
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
@@ -149,6 +179,18 @@ def test_check_refuses_a_program_with_a_coriolis_term_missing():
     wrong = [*prog.assignments[:k], (s, e.args[0]), *prog.assignments[k + 1:]]
     bad = _copy(d, programs={"com": Program(wrong, prog.outputs)})
     with pytest.raises(DerivationError, match="newton euler com formulation differs"):
+        pipeline.check_derivation(bad)
+
+
+def test_check_refuses_a_coriolis_program_with_a_term_changed():
+    d = _derived(SHIPPED / "scara_tutorial.toml")
+    form, prog = next(iter(d.coriolis_programs.items()))
+    k = next(i for i, (s, e) in enumerate(prog.assignments) if e.is_Add and len(e.args) > 1
+             and any(v in e.free_symbols for v in d.sym.qd))
+    s, e = prog.assignments[k]
+    wrong = [*prog.assignments[:k], (s, e.args[0]), *prog.assignments[k + 1:]]
+    bad = _copy(d, coriolis_programs={form: Program(wrong, prog.outputs)})
+    with pytest.raises(DerivationError, match=r"C_\d\d of the Newton-Euler program"):
         pipeline.check_derivation(bad)
 
 
