@@ -191,7 +191,18 @@ class _Stages:
 
 def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_default, check: bool = True) -> Derivation:
     """Run the symbolic stages for a validated robot; `check` runs the identities of `check_derivation`.
-    Each stage's message ends with the seconds since the start; Derivation.stages keeps each stage's time."""
+    Each stage's message ends with the seconds since the start; Derivation.stages keeps each stage's time.
+    Independent stages may run in worker processes (`_worker_pool`); none is left behind on an error."""
+    try:
+        return _derive(spec, robot_text, progress, check)
+    finally:
+        for pool in _POOLS:
+            pool.shutdown(wait=False, cancel_futures=True)
+        _POOLS.clear()
+        _JOB.clear()
+
+
+def _derive(spec: RobotSpec, robot_text: bytes | None, progress, check: bool) -> Derivation:
     t0 = time.perf_counter()
     if robot_text is None:
         robot_text = Path(spec.source).read_bytes()
@@ -235,12 +246,13 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
                                                    "instructions": dict(sorted(counts.items()))})
     st.mark("formulation", f"inverse dynamics: {chosen} ({counts[chosen]} CasADi instructions; "
             + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()) if k != chosen) + ")")
+    coriolis_job = _start_lagrangian_coriolis(d)  # in a worker when the closed form may win
     _choose_mass_matrix(d)
     st.mark("formulation", f"mass matrix: {d.formulation['mass_matrix']} ("
             + ", ".join(f"{k} {v}" for k, v in d.formulation["mass_matrix_instructions"].items()) + ")")
-    pending = _start_coriolis(d)
-    st.mark("formulation", "Coriolis matrix: Newton-Euler programs counted ("
-            + ", ".join(f"{k} {v}" for k, v in pending[0].items()) + ")")
+    coriolis_counts = _count_coriolis(d)
+    st.mark("formulation", "Coriolis matrix: Newton-Euler program counted ("
+            + ", ".join(f"{k} {v}" for k, v in coriolis_counts.items()) + ")")
     if regressor_job is None:
         d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
         d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
@@ -250,7 +262,7 @@ def derive(spec: RobotSpec, robot_text: bytes | None = None, progress=_progress_
     d.ik = derive_scara_ik(kin)
     st.mark("inverse_kinematics", "closed-form inverse kinematics: " + (
         f"SCARA family ({spec.joint_types}), two elbow branches" if d.ik else "not a SCARA-family chain, numerical IK only"))
-    _finish_coriolis(d, *pending)
+    _choose_coriolis(d, coriolis_counts, *coriolis_job)
     st.mark("formulation", f"Coriolis matrix: {d.formulation['coriolis']} ("
             + ", ".join(f"{k} {v}" for k, v in d.formulation["coriolis_instructions"].items()) + ")")
     if check:
@@ -343,37 +355,43 @@ def _finish_regressor(d: Derivation, st: "_Stages", pool, future) -> None:
         st.progress(f"{msg} (in a worker process: {wall:.2f} s, cpu {cpu:.2f} s)")
 
 
-def _start_coriolis(d: Derivation):
-    """C by the Lagrangian closed form (the Christoffel symbols of M) or a Newton-Euler program
-    (derive_coriolis_program: the same matrix), whichever is fewer CasADi instructions, as for M. The
-    program is written in the form (com or origin) whose program of M is the smaller (both follow the same
-    zeros of the robot file: on the Puma 560 and the Panda, counted in both forms, the same form won) and
-    counted here; the Lagrangian form is counted as written (sympy's CSE, the writer's
-    largest piece of work) only when its lower bound comes within formulation.CLOSE of the best
-    program, and then in a worker process while the derivation goes on (`_finish_coriolis`).
-    Returns (counts, pool, future)."""
+def _start_lagrangian_coriolis(d: Derivation):
+    """Start sympy's CSE of the Lagrangian C (its written instruction count, the writer's largest piece of
+    work) in a worker process at once, while this one goes on, when the closed form may be the smaller:
+    its lower bound (`formulation.ring_terms`) under CLOSE x n x the inverse dynamics' best program (a
+    C program costs about n inverse dynamics). Returns (lower bound, pool, future): the pool None when it
+    is not started (too large, or no workers); `_choose_coriolis` decides with the exact rule."""
     spec, sym, dyn = d.spec, d.sym, d.dyn
+    bound = formulation.ring_terms(spec, sym, dyn.ring[0], [c for row in dyn.christoffel for c in row])
+    best = min(v for k, v in d.formulation["instructions"].items() if k.startswith("newton_euler"))
+    pool = _worker_pool(spec.n, workers=1) if bound < formulation.CLOSE * spec.n * best else None
+    if pool is None:
+        return bound, None, None
+    _JOB[:] = [d, None]
+    return bound, pool, pool.submit(_job_lagrangian, "coriolis")
+
+
+def _count_coriolis(d: Derivation) -> dict:
+    """The Newton-Euler program of C, in the form (com or origin) whose program of M is the smaller (both
+    follow the same zeros of the robot file: on the Puma 560 and the Panda, counted in both forms, the same
+    form won), and its instruction count."""
     mass = d.formulation["mass_matrix_instructions"]
     form = min(FORMS, key=lambda f: (mass[f"newton_euler_{f}"], FORMS.index(f)))
     d.coriolis_programs = {form: derive_coriolis_program(d.kin, form)}
-    counts = {f"newton_euler_{form}": formulation.builder_count(program_source(sym, p, "coriolis"), "coriolis",
-                                                                 ["q", "qd"], spec, sym)
-              for form, p in d.coriolis_programs.items()}
-    tr = dyn.ring[0]
-    bound = formulation.ring_terms(spec, sym, tr, [c for row in dyn.christoffel for c in row])
-    if bound >= formulation.CLOSE * min(counts.values()):
-        counts["lagrangian_lower_bound"] = bound
-        return counts, None, None
-    pool = _worker_pool(d.spec.n, workers=1)
-    if pool is None:
-        return counts, None, None
-    _JOB[:] = [d, None]
-    return counts, pool, pool.submit(_job_lagrangian, "coriolis")
+    return {f"newton_euler_{form}": formulation.builder_count(program_source(d.sym, p, "coriolis"), "coriolis",
+                                                               ["q", "qd"], d.spec, d.sym)
+            for form, p in d.coriolis_programs.items()}
 
 
-def _finish_coriolis(d: Derivation, counts: dict, pool, future) -> None:
+def _choose_coriolis(d: Derivation, counts: dict, bound: int, pool, future) -> None:
+    """C by the Lagrangian closed form (the Christoffel symbols of M) or the Newton-Euler program
+    (derive_coriolis_program: the same matrix), whichever is fewer CasADi instructions, as for M: the
+    closed form counted as written when its lower bound comes within formulation.CLOSE of the program
+    (from the worker of `_start_lagrangian_coriolis`, or made here), else the bound is recorded."""
     try:
-        if "lagrangian_lower_bound" not in counts:
+        if bound >= formulation.CLOSE * min(counts.values()):
+            counts["lagrangian_lower_bound"] = bound
+        else:
             text = future.result() if future is not None else builder_text(d, "coriolis", lagrangian=True)
             counts["lagrangian"] = formulation.builder_count(text, "coriolis", ["q", "qd"], d.spec, d.sym,
                                                              d.dyn.groups.order)
@@ -507,6 +525,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
 #: builders made in a worker when the derivation is large enough to pay for it
 _WORKER_BUILDERS = ("coriolis", "mass_matrix", "kinetic_energy", "inverse_dynamics")
 _JOB: list = []  # the derivation and command the forked workers read
+_POOLS: list = []  # the pools started, shut down at the end of derive()
 
 
 def _job_builder(name: str) -> str:
@@ -541,7 +560,9 @@ def _worker_pool(n: int, workers: int = 2):
         return None
     from concurrent.futures import ProcessPoolExecutor
 
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
+    _POOLS.append(pool)  # derive() shuts down what its stages leave open
+    return pool
 
 
 def ik_geometry_source(d: Derivation) -> str:
@@ -686,6 +707,7 @@ def write_generated(d: Derivation, out_dir: str | Path, command: str | None = No
     finally:
         if pool is not None:
             pool.shutdown(wait=True, cancel_futures=True)
+            _POOLS.remove(pool)
             _JOB.clear()
 
 
