@@ -523,7 +523,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
 # derivation: nothing big is pickled) while this process writes the rest. Same text either way.
 
 #: builders made in a worker when the derivation is large enough to pay for it
-_WORKER_BUILDERS = ("coriolis", "mass_matrix", "kinetic_energy", "inverse_dynamics")
+_WORKER_BUILDERS = ("coriolis", "mass_matrix", "kinetic_energy", "inverse_dynamics", "regressor")
 _JOB: list = []  # the derivation and command the forked workers read
 _POOLS: list = []  # the pools started, shut down at the end of derive()
 
