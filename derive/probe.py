@@ -335,26 +335,18 @@ def check_derivation(d, points: int = 2) -> str:
             for c in range(n):
                 v = pt.add(v, pt.add(pt.mul(M[r][c], qdd[c]), pt.mul(C[r][c], qd[c])))
             lhs.append(v)
-        for form, prog in d.mass_programs.items():
-            local = pt.fork()
-            for s, e in prog.assignments:
-                local.define(s, e)
-            for r in range(n):
-                for c in range(n):
-                    got = local.value(prog.outputs[r, c])
-                    if differ(got, M[r][c]):
-                        raise DerivationError(f"{name}: M_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
-                                              "from the Lagrangian M: " + show(got, M[r][c]))
-        for form, prog in getattr(d, "coriolis_programs", {}).items():
-            local = pt.fork()
-            for s, e in prog.assignments:
-                local.define(s, e)
-            for r in range(n):
-                for c in range(n):
-                    got = local.value(prog.outputs[r, c])
-                    if differ(got, C[r][c]):
-                        raise DerivationError(f"{name}: C_{r + 1}{c + 1} of the Newton-Euler program ({form}) differs "
-                                              "from the Lagrangian (Christoffel) C: " + show(got, C[r][c]))
+        for programs, want, label in ((d.mass_programs, M, ("M", "Lagrangian M")),
+                                      (getattr(d, "coriolis_programs", {}), C, ("C", "Lagrangian (Christoffel) C"))):
+            for form, prog in programs.items():
+                local = pt.fork()
+                for s, e in prog.assignments:
+                    local.define(s, e)
+                for r in range(n):
+                    for c in range(n):
+                        got = local.value(prog.outputs[r, c])
+                        if differ(got, want[r][c]):
+                            raise DerivationError(f"{name}: {label[0]}_{r + 1}{c + 1} of the Newton-Euler program "
+                                                  f"({form}) differs from the {label[1]}: " + show(got, want[r][c]))
         forms = {f"newton_euler_{form}": prog for form, prog in d.programs.items()}
         if dyn.tau is not None:
             forms["lagrangian"] = None

@@ -52,11 +52,16 @@ def _programs(path: Path):
 
 
 @functools.lru_cache(maxsize=None)
-def _mass_programs(path: Path):
+def _matrix_programs(path: Path, make):
+    """(spec, symbols, {form: program}) of M (derive_mass_program) or C (derive_coriolis_program)."""
     spec = read_robot(path)
     sym = make_symbols(spec)
     kin = derive_kinematics(spec, sym)
-    return spec, sym, {form: derive_mass_program(kin, form) for form in FORMS}
+    return spec, sym, {form: make(kin, form) for form in FORMS}
+
+
+def _mass_programs(path: Path):
+    return _matrix_programs(path, derive_mass_program)
 
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
@@ -78,12 +83,8 @@ def test_mass_program_against_pinocchio_crba(path):
             assert err <= 1e-12, f"{spec.name} ({form}): M differs from Pinocchio's crba by {err:.3g}"
 
 
-@functools.lru_cache(maxsize=None)
 def _coriolis_programs(path: Path):
-    spec = read_robot(path)
-    sym = make_symbols(spec)
-    kin = derive_kinematics(spec, sym)
-    return spec, sym, {form: derive_coriolis_program(kin, form) for form in FORMS}
+    return _matrix_programs(path, derive_coriolis_program)
 
 
 @pytest.mark.parametrize("path", SMALL, ids=lambda p: p.stem)
