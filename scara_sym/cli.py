@@ -28,6 +28,7 @@ Errors scara-sym raises on purpose (ScaraSymError) print as one line
 from __future__ import annotations
 
 import argparse
+import inspect
 import sys
 import time
 from pathlib import Path
@@ -62,6 +63,13 @@ def default_generated_dir() -> Path:
 # -- subcommands --------------------------------------------------------------------------------
 
 def cmd_derive(args) -> int:
+    """Derive a robot file's kinematics and dynamics and write the generated code.
+
+    Derive a robot file and write its generated folder (Python module, C source and header,
+    equations.md, manifest.json, a copy of the robot file). Without ROBOT, re-derive the default
+    robot (the tutorial's SCARA) into the package's generated/scara_tutorial/; nothing changes when
+    nothing changed. Progress is shown on stderr.
+    """
     from .derive.python_writer import regenerate_command
     from .robot import default_robot_file
 
@@ -102,6 +110,11 @@ def cmd_derive(args) -> int:
 
 
 def cmd_info(args) -> int:
+    """Print a robot's D-H table and dynamic parameters.
+
+    Print the D-H table, the dynamic parameters and the reflected rotor inertia of a robot: a robot
+    file (derived on first use, cached), a generated folder, or nothing for the default robot.
+    """
     from .display import describe
     from .robot import load
 
@@ -143,6 +156,14 @@ def _write_own(path: Path, text: str, mark: str, force: bool, what: str) -> None
 
 
 def cmd_import_urdf(args) -> int:
+    """A URDF's serial chain as a robot file in general joint frames.
+
+    Read a URDF file (safely: no entity expansion), take its serial chain from the base link to the
+    tip link, merge fixed links into the moving ones as Pinocchio does, and write a robot file in
+    general joint frames (origin, axis). Refused with the element and line: floating, planar and
+    mimic joints on the chain, closed loops, a moving branch between base and tip, a moving link
+    without mass.
+    """
     from .urdf import import_urdf
 
     imported = import_urdf(args.urdf, base=args.base, tip=args.tip)
@@ -157,6 +178,13 @@ def cmd_import_urdf(args) -> int:
 
 
 def cmd_export_urdf(args) -> int:
+    """A robot file (D-H or general frames) as URDF.
+
+    Write a robot file as URDF: links world, link0..linkN, tool; joint i's origin and axis from its
+    D-H row or general frame; inertias, limits, damping and friction; motors as transmissions (gear
+    ratio, Drake's rotor inertia, scara-sym's exact motor table) so Pinocchio, MuJoCo, Drake or a
+    ROS viewer can open the robot.
+    """
     from .robot import default_robot_file
     from .spec import read_robot
     from .urdf import export_urdf
@@ -170,6 +198,13 @@ def cmd_export_urdf(args) -> int:
 
 
 def cmd_demo(args) -> int:
+    """Run the tutorial's examples and write the plots.
+
+    Run the tutorial's examples on the default robot: the model (1), forward kinematics (2), inverse
+    kinematics (3), the quintic (4), the Cartesian line (5), inverse dynamics and motor sizing (6),
+    the PD simulation and better controllers (7), the workspace (8); print the figures and write the
+    plots.
+    """
     from . import demo
 
     demo.run(args.out)
@@ -183,6 +218,13 @@ def _refuse_overwrite(path: Path, force: bool) -> None:
 
 
 def cmd_excite(args) -> int:
+    """Design an excitation trajectory for parameter identification.
+
+    Design a finite Fourier series per joint, at rest at both ends, optimised by IPOPT for the
+    condition number of the stacked base regressor under the robot file's joint, speed and motor-
+    torque limits; write t, q, qd, qdd as CSV for the robot's controller and a plot (the CSV's name
+    with .png). Prints the condition number beside that of a random Fourier series.
+    """
     from .identify import design_excitation, write_log
     from .plots import plot_joint_trajectory
     from .robot import load
@@ -202,6 +244,13 @@ def cmd_excite(args) -> int:
 
 
 def cmd_identify(args) -> int:
+    """Identify a robot's dynamic parameters from logged data.
+
+    Estimate the base parameters from a log (columns t, q1..qn, tau1..taun; optional qd, qdd), by
+    weighted least squares, make them physically consistent with the robot file as prior, and write
+    the identified robot as a complete robot file. Prints the table of base parameters and the
+    torque errors.
+    """
     from .identify import identify, report_text, write_report
     from .robot import load
 
@@ -224,20 +273,36 @@ def cmd_identify(args) -> int:
 
 
 def cmd_study(args) -> int:
+    """Run a design study (motors, gears, parameters, payloads) and its Pareto fronts.
+
+    Evaluate every design of a study file (docs/study.md) in chunks, serially or on Dask distributed
+    (the 'study' extra), writing each finished chunk to RESULTS_DIR; an interrupted study continues
+    with --resume. Prints the feasible designs and each Pareto front, written as CSV and PNG beside
+    results.csv.
+    """
     from .study.command import run_command
 
     return run_command(args)
 
 
 #: commands whose arguments all go to another module's main(argv)
-PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
-                "bench-topp": "bench.topp", "bench-identify": "bench.identify", "bench-study": "study.bench"}
+#: commands whose every argument belongs to their own module's main(argv): name -> (module below
+#: scara_sym, one line of help for `scara-sym --help`)
+PASS_THROUGH = {
+    "bench": ("bench", "time the generated Functions against Pinocchio (and roboticstoolbox-python)"),
+    "bench-sim": ("bench_sim", "time 5 s of closed-loop PD at 1 ms against a Pinocchio loop"),
+    "bench-opt": ("bench_opt", "solve times of minimum-time trajectory optimisation for N = 50, 100, 200"),
+    "bench-topp": ("bench.topp", "minimum time along a fixed path against TOPP-RA (toppra): durations and solve times"),
+    "bench-identify": ("bench.identify", "time the regressor against Pinocchio's and a whole identification"),
+    "bench-study": ("study.bench", "designs per second of a study, serially and on 1 and 2 local Dask workers"),
+    "notebooks": ("notebooks", "execute the notebooks from notebooks/src and store them with their outputs"),
+}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
     import importlib
 
-    module = f"scara_sym.{PASS_THROUGH[command]}"
+    module = f"scara_sym.{PASS_THROUGH[command][0]}"
     try:
         mod = importlib.import_module(module)
     except ModuleNotFoundError as e:
@@ -249,6 +314,30 @@ def cmd_pass_through(command: str, argv: list[str]) -> int:
 
 # -- parser ---------------------------------------------------------------------------------------
 
+def _command(sub, name: str, func) -> argparse.ArgumentParser:
+    """A subcommand `name` running func(args); func's docstring is its help: the first line for
+    `scara-sym --help` (without the full stop), the paragraph below it for `scara-sym NAME --help`."""
+    doc = inspect.cleandoc(func.__doc__ or name)  # no docstrings under python -OO: the bare name
+    text, _, description = doc.partition("\n\n")
+    p = sub.add_parser(name, help=text[0].lower() + text[1:].rstrip("."), description=" ".join(description.split()))
+    p.set_defaults(func=func)
+    return p
+
+
+def _robot(p: argparse.ArgumentParser, optional: bool = False) -> None:
+    if optional:
+        p.add_argument("robot", nargs="?", metavar="ROBOT.toml", help="the robot file (default: the tutorial's SCARA)")
+    else:
+        p.add_argument("robot", metavar="ROBOT.toml", help="robot file, generated folder or shipped robot name")
+
+
+def _out(p: argparse.ArgumentParser, metavar: str, text: str) -> None:
+    p.add_argument("-o", "--out", metavar=metavar, required=True, help=text)
+
+
+def _force(p: argparse.ArgumentParser, text: str) -> None:
+    p.add_argument("--force", action="store_true", help=text)
+
 def build_parser() -> argparse.ArgumentParser:
     from .version import VERSION
 
@@ -259,80 +348,45 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
 
-    p = sub.add_parser(
-        "derive", help="derive a robot file's kinematics and dynamics and write the generated code",
-        description="Derive a robot file and write its generated folder (Python module, C source and header, "
-                    "equations.md, manifest.json, a copy of the robot file). Without ROBOT, re-derive the default "
-                    "robot (the tutorial's SCARA) into the package's generated/scara_tutorial/; nothing changes when "
-                    "nothing changed. Progress is shown on stderr.")
-    p.add_argument("robot", nargs="?", metavar="ROBOT.toml", help="the robot file (default: the tutorial's SCARA)")
+    p = _command(sub, "derive", cmd_derive)
+    _robot(p, optional=True)
     p.add_argument("-o", "--out", metavar="DIR",
                    help="output folder (default: ./generated/<robot name> for a robot file; the package's "
                         "generated/scara_tutorial/ for the default robot). It must be new, empty, or a folder "
                         "scara-sym derive wrote holding nothing else: derive replaces it as a whole")
-    p.add_argument("--force", action="store_true",
-                   help="replace an output folder that holds the generated code of a different robot file "
-                        "(another sha256); files derive did not write are never deleted")
-    p.set_defaults(func=cmd_derive)
+    _force(p, "replace an output folder that holds the generated code of a different robot file "
+              "(another sha256); files derive did not write are never deleted")
 
-    p = sub.add_parser("info", help="print a robot's D-H table and dynamic parameters",
-                       description="Print the D-H table, the dynamic parameters and the reflected rotor inertia of a "
-                                   "robot: a robot file (derived on first use, cached), a generated folder, or "
-                                   "nothing for the default robot.")
+    p = _command(sub, "info", cmd_info)
     p.add_argument("robot", nargs="?", metavar="ROBOT",
                    help="robot file, generated folder, or the name of a shipped robot (puma560, ur20, scara_tutorial; "
                         "default: the tutorial's SCARA)")
-    p.set_defaults(func=cmd_info)
 
-    p = sub.add_parser("demo", help="run the tutorial's examples and write the plots",
-                       description="Run the tutorial's examples on the default robot: the model (1), forward "
-                                   "kinematics (2), inverse kinematics (3), the quintic (4), the Cartesian line (5), "
-                                   "inverse dynamics and motor sizing (6), the PD simulation and better controllers "
-                                   "(7), the workspace (8); print the figures and write the plots.")
+    p = _command(sub, "demo", cmd_demo)
     p.add_argument("-o", "--out", metavar="DIR", default="demo_out", help="folder for the plots (default: ./demo_out)")
-    p.set_defaults(func=cmd_demo)
 
-    p = sub.add_parser("excite", help="design an excitation trajectory for parameter identification",
-                       description="Design a finite Fourier series per joint, at rest at both ends, optimised by IPOPT "
-                                   "for the condition number of the stacked base regressor under the robot file's joint, "
-                                   "speed and motor-torque limits; write t, q, qd, qdd as CSV for the robot's controller "
-                                   "and a plot (the CSV's name with .png). Prints the condition number beside that of a "
-                                   "random Fourier series.")
-    p.add_argument("robot", metavar="ROBOT.toml", help="robot file, generated folder or shipped robot name")
-    p.add_argument("-o", "--out", metavar="CSV", required=True, help="the excitation trajectory to write")
+    p = _command(sub, "excite", cmd_excite)
+    _robot(p)
+    _out(p, "CSV", "the excitation trajectory to write")
     p.add_argument("--duration", type=float, default=10.0, metavar="S", help="duration = one period [s] (default 10)")
     p.add_argument("--harmonics", type=int, default=5, metavar="K", help="harmonics per joint (default 5)")
     p.add_argument("--rate", type=float, default=500.0, metavar="HZ", help="sample rate of the CSV [Hz] (default 500)")
     p.add_argument("--max-iter", type=int, default=80, metavar="N", help="IPOPT iterations at most (default 80)")
-    p.add_argument("--force", action="store_true", help="replace existing output files")
-    p.set_defaults(func=cmd_excite)
+    _force(p, "replace existing output files")
 
-    p = sub.add_parser("identify", help="identify a robot's dynamic parameters from logged data",
-                       description="Estimate the base parameters from a log (columns t, q1..qn, tau1..taun; optional "
-                                   "qd, qdd), by weighted least squares, make them physically consistent with the robot "
-                                   "file as prior, and write the identified robot as a complete robot file. Prints the "
-                                   "table of base parameters and the torque errors.")
-    p.add_argument("robot", metavar="ROBOT.toml", help="robot file, generated folder or shipped robot name")
+    p = _command(sub, "identify", cmd_identify)
+    _robot(p)
     p.add_argument("data", metavar="DATA.csv", help="the log to identify from")
-    p.add_argument("-o", "--out", metavar="IDENTIFIED.toml", required=True, help="the robot file to write")
+    _out(p, "IDENTIFIED.toml", "the robot file to write")
     p.add_argument("--validate", metavar="OTHER.csv", help="a second log to check the predictions on")
     p.add_argument("--report", metavar="DIR", help="write report.txt, base_parameters.csv and torques.png into DIR")
     p.add_argument("--cutoff", type=float, metavar="HZ", help="low-pass cutoff for the derivatives (default: from "
                                                               "the positions' band)")
-    p.add_argument("--force", action="store_true", help="replace an existing output file")
-    p.set_defaults(func=cmd_identify)
+    _force(p, "replace an existing output file")
 
-    sub.add_parser("bench-identify", add_help=False, help="time the regressor against Pinocchio's and a whole "
-                                                          "identification (`scara-sym bench-identify --help`)")
-
-    p = sub.add_parser("study", help="run a design study (motors, gears, parameters, payloads) and its Pareto fronts",
-                       description="Evaluate every design of a study file (docs/study.md) in chunks, serially or on "
-                                   "Dask distributed (the 'study' extra), writing each finished chunk to RESULTS_DIR; "
-                                   "an interrupted study continues with --resume. Prints the feasible designs and each "
-                                   "Pareto front, written as CSV and PNG beside results.csv.")
+    p = _command(sub, "study", cmd_study)
     p.add_argument("study", metavar="STUDY.toml", help="the study file")
-    p.add_argument("-o", "--out", required=True, metavar="RESULTS_DIR",
-                   help="the results folder: new, empty, or one this study wrote (with --resume)")
+    _out(p, "RESULTS_DIR", "the results folder: new, empty, or one this study wrote (with --resume)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=int, metavar="N", help="a local Dask cluster of N worker processes")
     where.add_argument("--scheduler", metavar="ADDR", help="the address of a running Dask scheduler")
@@ -340,43 +394,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk", type=int, metavar="C", help="designs per chunk (default: the study file's)")
     p.add_argument("--max-chunks", type=int, metavar="K", help="stop after K chunks (continue with --resume)")
     p.add_argument("--no-plot", dest="plot", action="store_false", help="no PNG of the Pareto fronts")
-    p.set_defaults(func=cmd_study)
 
-    p = sub.add_parser("import-urdf", help="a URDF's serial chain as a robot file in general joint frames",
-                       description="Read a URDF file (safely: no entity expansion), take its serial chain from the "
-                                   "base link to the tip link, merge fixed links into the moving ones as Pinocchio "
-                                   "does, and write a robot file in general joint frames (origin, axis). Refused "
-                                   "with the element and line: floating, planar and mimic joints on the chain, "
-                                   "closed loops, a moving branch between base and tip, a moving link without mass.")
+    p = _command(sub, "import-urdf", cmd_import_urdf)
     p.add_argument("urdf", metavar="ARM.urdf", help="the URDF file")
     p.add_argument("--base", metavar="LINK", help="the base link (default: the root)")
     p.add_argument("--tip", metavar="LINK", help="the tip link (default: the single leaf below the base)")
-    p.add_argument("-o", "--out", metavar="ROBOT.toml", required=True, help="the robot file to write")
-    p.add_argument("--force", action="store_true", help="replace an existing file scara-sym did not write")
-    p.set_defaults(func=cmd_import_urdf)
+    _out(p, "ROBOT.toml", "the robot file to write")
+    _force(p, "replace an existing file scara-sym did not write")
 
-    p = sub.add_parser("export-urdf", help="a robot file (D-H or general frames) as URDF",
-                       description="Write a robot file as URDF: links world, link0..linkN, tool; joint i's origin and "
-                                   "axis from its D-H row or general frame; inertias, limits, damping and friction; "
-                                   "motors as transmissions (gear ratio, Drake's rotor inertia, scara-sym's exact "
-                                   "motor table) so Pinocchio, MuJoCo, Drake or a ROS viewer can open the robot.")
-    p.add_argument("robot", nargs="?", metavar="ROBOT.toml", help="the robot file (default: the tutorial's SCARA)")
-    p.add_argument("-o", "--out", metavar="ARM.urdf", required=True, help="the URDF file to write")
-    p.add_argument("--force", action="store_true", help="replace an existing file scara-sym did not write")
-    p.set_defaults(func=cmd_export_urdf)
+    p = _command(sub, "export-urdf", cmd_export_urdf)
+    _robot(p, optional=True)
+    _out(p, "ARM.urdf", "the URDF file to write")
+    _force(p, "replace an existing file scara-sym did not write")
 
-    sub.add_parser("bench", add_help=False, help="time the generated Functions (arguments go to the benchmark; "
-                                                 "`scara-sym bench --help` for its options)")
-    sub.add_parser("notebooks", add_help=False, help="execute the notebooks from notebooks/src and store them with "
-                                                     "their outputs (`scara-sym notebooks --help`)")
-    sub.add_parser("bench-opt", add_help=False, help="solve times of minimum-time trajectory optimisation for N = 50, "
-                                                     "100, 200 (`scara-sym bench-opt --help`)")
-    sub.add_parser("bench-topp", add_help=False, help="minimum time along a fixed path against TOPP-RA (toppra): "
-                                                      "durations and solve times (`scara-sym bench-topp --help`)")
-    sub.add_parser("bench-study", add_help=False, help="designs per second of a study, serially and on 1 and 2 local "
-                                                       "Dask workers (`scara-sym bench-study --help`)")
-    sub.add_parser("bench-sim", add_help=False, help="time 5 s of closed-loop PD at 1 ms against a Pinocchio loop "
-                                                     "(`scara-sym bench-sim --help` for its options)")
+    for name, (_module, text) in PASS_THROUGH.items():  # their arguments are parsed by their own main()
+        sub.add_parser(name, add_help=False, help=f"{text} (`{PROG} {name} --help` for its options)")
     return parser
 
 
