@@ -780,11 +780,17 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     return spec
 
 
-def read_robot(path: str | Path) -> RobotSpec:
-    """Read and validate a robot file from disk."""
+def file_bytes(path: str | Path, what: str, error: type[Exception]) -> tuple[bytes, str]:
+    """The bytes of a user's file and its name for messages; `error` (naming the file, `what` it is
+    and why) when it cannot be read. The readers of robot, URDF and study files all start here."""
     p = Path(path)
     try:
-        raw = p.read_bytes()
+        return p.read_bytes(), str(p)
     except OSError as e:
-        raise RobotFileError(f"{p}: cannot read the robot file: {e.strerror}") from None
-    return parse_robot(raw, source=str(p))
+        raise error(f"{p}: cannot read the {what}: {e.strerror or e}") from None
+
+
+def read_robot(path: str | Path) -> RobotSpec:
+    """Read and validate a robot file from disk."""
+    raw, source = file_bytes(path, "robot file", RobotFileError)
+    return parse_robot(raw, source=source)

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ScaraSymError
+from ..spec import file_bytes
 
 __all__ = ["DataFileError", "LogData", "column_names", "read_log", "write_log", "RATE_RTOL", "MIN_SAMPLES"]
 
@@ -97,12 +98,11 @@ def read_log(path, robot, text: str | None = None) -> LogData:
     n = len(names)
     src = str(path)
     if text is None:
+        raw, src = file_bytes(path, "data file", DataFileError)
         try:
-            text = Path(path).read_text(encoding="utf-8-sig")
+            text = raw.decode("utf-8-sig")
         except UnicodeDecodeError as e:
             raise DataFileError(f"{src}: not UTF-8 text ({e})") from None
-        except OSError as e:
-            raise DataFileError(f"{src}: cannot read the data file: {e.strerror or e}") from None
     rows = list(csv.reader(io.StringIO(text)))
     # skip blank lines, keeping each row's file line number (1-based)
     numbered = [(i + 1, r) for i, r in enumerate(rows) if r and any(c.strip() for c in r)]

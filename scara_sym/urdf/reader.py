@@ -24,6 +24,7 @@ from defusedxml import DefusedXmlException
 from defusedxml.ElementTree import DefusedXMLParser
 
 from ..errors import RobotFileError
+from ..spec import file_bytes
 
 #: the namespaces of the extension elements read here
 DRAKE_NS = "http://drake.mit.edu"
@@ -336,9 +337,5 @@ def parse_urdf(data: bytes | str, source: str = "<string>") -> UrdfModel:
 
 def read_urdf(path: str | Path) -> UrdfModel:
     """parse_urdf of a file on disk."""
-    p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except OSError as e:
-        raise UrdfError(f"{p}: cannot read the URDF file: {e.strerror}") from None
-    return parse_urdf(raw, source=str(p))
+    raw, source = file_bytes(path, "URDF file", UrdfError)
+    return parse_urdf(raw, source=source)
