@@ -84,14 +84,15 @@ def state_vector(value, n: int | None, name: str, who: str, *, like: str | None 
     return arr
 
 
-def positive_number(value, name: str, who: str) -> float:
-    """`value` as one positive finite float."""
+def positive_number(value, name: str, who: str, meaning: str = "") -> float:
+    """`value` as one positive finite float; `meaning` (e.g. "a duration [s]") goes into the message."""
+    also = f" ({meaning})" if meaning else ""
     try:
         x = float(np.asarray(value, dtype=float))
     except (TypeError, ValueError):
-        raise InputError(f"{who}: argument '{name}' must be one positive number, got {value!r}") from None
+        raise InputError(f"{who}: argument '{name}' must be one positive number{also}, got {value!r}") from None
     if not (np.isfinite(x) and x > 0):
-        raise InputError(f"{who}: argument '{name}' must be a positive finite number, got {x!r}")
+        raise InputError(f"{who}: argument '{name}' must be a positive finite number{also}, got {x!r}")
     return x
 
 

@@ -39,12 +39,12 @@ each `substeps` times at h / substeps. They work on CasADi SX or MX expressions 
 """
 from __future__ import annotations
 
-import math
 
 import casadi as ca
 import numpy as np
 
 from .errors import InputError
+from .checks import positive_number
 
 __all__ = ["FIXED_STEP", "motor_params", "has_coulomb", "coulomb_exact", "coulomb_smooth", "coulomb_smooth_casadi",
            "smooth_friction_function", "forward_dynamics", "inverse_dynamics", "step", "step_function"]
@@ -76,13 +76,7 @@ def has_coulomb(robot) -> bool:
 
 def check_eps(fname: str, eps) -> float:
     """eps as a positive, finite float (a joint speed), else InputError naming `fname`."""
-    try:
-        e = float(eps)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: eps must be a positive number (a joint speed), got {eps!r}") from None
-    if not (math.isfinite(e) and e > 0):
-        raise InputError(f"{fname}: eps must be a positive, finite joint speed [rad/s or m/s], got {eps!r}")
-    return e
+    return positive_number(eps, "eps", fname, "a joint speed [rad/s or m/s]")
 
 
 def _widths(fname: str, eps, n: int) -> list[float]:

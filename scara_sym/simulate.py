@@ -216,7 +216,8 @@ def plant_dynamics(robot, coulomb_eps: float | None = None) -> ca.Function:
     |G| Tc(sign qd) replaced by its smooth approximation of width coulomb_eps [rad/s or m/s]
     (scara_sym.plant.forward_dynamics), for variable-step integrators that dislike the jump:
     qdd = FD(q, qd, tau + F(qd) - F_smooth(qd))."""
-    return plant_model.forward_dynamics(robot, None if coulomb_eps is None else _positive(coulomb_eps, "coulomb_eps"))
+    eps = None if coulomb_eps is None else checks.positive_number(coulomb_eps, "coulomb_eps", "simulate")
+    return plant_model.forward_dynamics(robot, eps)
 
 
 def plant_step(robot, dt: float, method: str = "rk4", joint_limits: str = "report", rtol: float = 1e-8,
@@ -502,14 +503,6 @@ def closed_loop(robot, controller, dt: float, steps: int, method: str = "rk4", j
 # -------------------------------------------------------------------------------------------------
 # the public call
 
-def _positive(x, name: str) -> float:
-    try:
-        v = float(x)
-    except (TypeError, ValueError):
-        raise InputError(f"simulate: {name} must be a positive number, got {x!r}") from None
-    if not (v > 0 and math.isfinite(v)):
-        raise InputError(f"simulate: {name} must be positive and finite, got {x!r}")
-    return v
 
 
 def steps_of(t_final: float, dt: float) -> int:
@@ -657,7 +650,8 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     n = robot.n
     q0 = checks.state_vector(q0, n, "q0", "simulate")
     qd0 = checks.state_vector(qd0, n, "qd0", "simulate")
-    t_final, dt = _positive(t_final, "t_final"), _positive(dt, "dt")
+    t_final = checks.positive_number(t_final, "t_final", "simulate", "a duration [s]")
+    dt = checks.positive_number(dt, "dt", "simulate", "a time step [s]")
     if method not in METHODS:
         raise InputError(f"simulate: method must be one of {', '.join(METHODS)}, got {method!r}")
     if joint_limits not in JOINT_LIMITS:
@@ -665,7 +659,7 @@ def simulate(robot, controller, q0, qd0, t_final: float, dt: float, method: str 
     if compiled not in (True, False, "auto"):
         raise InputError(f"simulate: compiled must be True, False or 'auto', got {compiled!r}")
     if method in ("cvodes", "idas"):
-        rtol, atol = _positive(rtol, "rtol"), _positive(atol, "atol")
+        rtol, atol = checks.positive_number(rtol, "rtol", "simulate"), checks.positive_number(atol, "atol", "simulate")
     N = steps_of(t_final, dt)
     lo, hi = robot.qlim[:, 0], robot.qlim[:, 1]
     if joint_limits == "stop":

@@ -37,7 +37,7 @@ def _imports(path: Path) -> set[str]:
 
 
 def test_plant_sits_below_the_tasks():
-    assert _imports(ROOT / "scara_sym" / "plant.py") <= {"errors"}
+    assert _imports(ROOT / "scara_sym" / "plant.py") <= {"errors", "checks"}  # the model layer
     for task in ("sizing.py", "simulate.py"):
         assert "robot" not in _imports(ROOT / "scara_sym" / task), task
     for package in ("optimize", "control"):

@@ -257,11 +257,11 @@ def test_compiled_loop_gives_the_interpreted_motion(robot, pd):
     ({"q0": [0, 0, 0]}, r"simulate: argument 'q0' has 3 elements but 4 are needed \(one per joint\)"),
     ({"qd0": [0, 0, np.nan, 0]}, r"simulate: argument 'qd0' is not finite at joint 3 \(element 2, value nan"),
     ({"t_final": 1.005, "dt": 0.01}, "whole number of steps"),
-    ({"dt": 0.0}, "dt must be positive"),
-    ({"t_final": -1.0}, "t_final must be positive"),
+    ({"dt": 0.0}, "'dt' must be a positive"),
+    ({"t_final": -1.0}, "'t_final' must be a positive"),
     ({"method": "ode45"}, "method must be one of"),
     ({"joint_limits": "clamp"}, "joint_limits must be one of"),
-    ({"method": "cvodes", "rtol": 0}, "rtol must be positive"),
+    ({"method": "cvodes", "rtol": 0}, "'rtol' must be a positive"),
     ({"compiled": "yes"}, "compiled must be"),
 ])
 def test_bad_arguments_raise_input_errors(robot, pd, kwargs, match):

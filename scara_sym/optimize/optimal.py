@@ -2,11 +2,11 @@
 points, around keep-out zones) under the limits, for one objective of the registry."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from ..errors import InputError
+from ..checks import positive_number
 from .checks import (check_keep_out, check_position, check_rest, failure, knot_times, resimulate, via_points,
                      violations_at)
 from .model import coulomb_widths, evaluate, model_functions
@@ -95,12 +95,7 @@ def optimal_trajectory(robot, q0, q1, objective: str = "time", T: float | None =
             raise InputError(f"{fname}: objective {objective!r} needs the duration T [s]; objective='time' gives the "
                              f"shortest one the limits allow")
     if T is not None:
-        try:
-            T = float(T)
-        except (TypeError, ValueError):
-            raise InputError(f"{fname}: T must be a duration in seconds, got {T!r}") from None
-        if not (T > 0 and math.isfinite(T)):
-            raise InputError(f"{fname}: T must be a positive, finite duration in seconds, got {T!r}")
+        T = positive_number(T, "T", fname, "a duration [s]")
     check_position(robot, lim, q0, "start q0", fname)
     check_position(robot, lim, q1, "end q1", fname)
     check_rest(robot, lim, q0, "start q0", idf, fname)

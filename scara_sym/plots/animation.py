@@ -13,13 +13,13 @@ renamed).
 """
 from __future__ import annotations
 
-import math
 import os
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, ScaraSymError
+from ..checks import positive_number
 from .geometry import base_disk, equal_limits, reach, robot_geometry
 from .primitives import AXIS_COLORS, JOINT_COLOR, LINK_COLOR, RAIL_COLOR, TRAVEL_COLOR, joint_vectors, points3
 
@@ -100,12 +100,7 @@ def animate(robot, Q, path, fps: float = 20, trail: bool = True, desired=None, t
     Q = joint_vectors(fname, "Q", Q, robot.n)
     N = Q.shape[0]
     path = Path(path)
-    try:
-        fps = float(fps)
-    except (TypeError, ValueError):
-        raise InputError(f"{fname}: argument 'fps' must be a positive number, got {fps!r}") from None
-    if not (math.isfinite(fps) and fps > 0):
-        raise InputError(f"{fname}: argument 'fps' must be a positive number, got {fps!r}")
+    fps = positive_number(fps, "fps", fname, "frames per second")
     if isinstance(stride, bool) or not isinstance(stride, (int, np.integer)) or stride < 1:
         raise InputError(f"{fname}: argument 'stride' must be a positive integer, got {stride!r}")
     if desired is not None:
