@@ -153,21 +153,18 @@ class _Doc:
     def fail(self, el: ET.Element, msg: str, owner: ET.Element | None = None) -> UrdfError:
         return UrdfError(f"{self.where(el, owner)}: {msg}")
 
-    def attr(self, el: ET.Element, key: str, owner=None, default: str | None = None) -> str:
+    def attr(self, el: ET.Element, key: str, owner=None, default: str | None = None, kind: str = "") -> str:
         v = el.get(key)
         if v is None:
             if default is None:
-                raise self.fail(el, f"missing attribute {key!r}", owner)
+                raise self.fail(el, f"missing attribute {key!r}{kind}", owner)
             return default
         return v
 
     def number(self, el: ET.Element, key: str, owner=None, default: float | None = None) -> float:
-        raw = el.get(key)
-        if raw is None:
-            if default is None:
-                raise self.fail(el, f"missing attribute {key!r} (a number)", owner)
+        if default is not None and el.get(key) is None:
             return default
-        return self.float_of(el, key, raw, owner)
+        return self.float_of(el, key, self.attr(el, key, owner, kind=" (a number)"), owner)
 
     def float_of(self, el, key, raw: str, owner=None) -> float:
         try:
