@@ -66,21 +66,11 @@ class PickAndPlaceCycle:
         a, b = getattr(self.outbound, name), getattr(self.back, name)
         return np.vstack([a[:-1], b]) if name == "tau" else np.vstack([a, b[1:]])
 
-    @property
-    def q(self):
-        return self._cat("q")
-
-    @property
-    def qd(self):
-        return self._cat("qd")
-
-    @property
-    def qdd(self):
-        return self._cat("qdd")
-
-    @property
-    def tau(self):
-        return self._cat("tau")
+    q = property(lambda self: self._cat("q"), doc="joint positions of the whole cycle, (K, n)")
+    qd = property(lambda self: self._cat("qd"), doc="joint speeds of the whole cycle, (K, n)")
+    qdd = property(lambda self: self._cat("qdd"), doc="joint accelerations of the whole cycle, (K, n)")
+    tau = property(lambda self: self._cat("tau"), doc="link-side joint torques of the whole cycle, (K, n): "
+                   "the outbound tau without its last row (a repeat), then the back tau")
 
     @property
     def limits(self):
