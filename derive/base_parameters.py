@@ -306,16 +306,46 @@ def base_latex(name: str) -> str:
     return standard_latex(name[:-1]) + "^{R}" if name.endswith("R") else standard_latex(name)
 
 
-def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_values) -> str:
-    """BASE_PARAMETERS of a generated module: names, expressions, LaTeX, the kept columns, the matrix at
-    the robot's geometry and gravity, whether it is exact, and the gravity pattern it holds for."""
+def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_values, index: dict) -> str:
+    """base_parameter_matrix(p) and BASE_PARAMETERS of a generated module: names, expressions, LaTeX, the
+    kept columns, the matrix at the robot file's parameters, whether it is exact, the gravity pattern it
+    holds for. `index`: symbol -> its entry of p (the lengths and gravity). Exact: the matrix is a function
+    of the lengths and gravity in p; otherwise (float coefficients) it holds at the robot file's geometry."""
     values = {**{s: sp.Float(float(v), 17) for s, v in geometry.items()},
               **{s: sp.Float(float(v), 17) for s, v in zip(gravity_symbols, gravity_values)}}
-    matrix = [{c: float(sp.N(e.xreplace(values), 17)) for c, e in enumerate(base.matrix.row(r)) if e != 0}
-              for r in range(base.count)]
-    lines = ["\n\n#: the base parameters (derive/base_parameters.py): pi_b = matrix @ pi, tau = Y pi = Yb pi_b with",
-             "#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity; valid for gravity whose zero",
-             "#: components are those of gravity_pattern False; exact: regrouping found in exact arithmetic",
+    zero_gravity = {s: 0 for s, v in zip(gravity_symbols, gravity_values) if float(v) == 0.0}
+    used: set = set()
+    rows = []
+    for r in range(base.count):
+        row = []
+        for c, e in enumerate(base.matrix.row(r)):
+            if e == 0:
+                continue
+            if base.exact and e.xreplace(zero_gravity).free_symbols:
+                used |= e.free_symbols
+                row.append(f"{c}: float({sp.pycode(e, fully_qualified_modules=True)})")
+            else:
+                row.append(f"{c}: {float(sp.N(e.xreplace(values), 17))!r}")
+        rows.append("{" + ", ".join(row) + "}")
+    missing = sorted(s.name for s in used if s not in index)
+    if missing:
+        raise DerivationError(f"base parameters: a coefficient depends on {', '.join(missing)}, no entry of p")
+    reads = [f"    {s.name} = p[{index[s]}]" for s in sorted(used, key=lambda s: index[s])]
+    lines = ["\n\ndef base_parameter_matrix(p):",
+             '    """The base parameters\' matrix (per base parameter: {column of pi: coefficient}, the other',
+             "    entries zero) at the lengths and gravity of the parameter vector p" +
+             (' (exact: a function of them)."""' if base.exact else
+              ',\n    here numbers: float coefficients, valid at the robot file\'s geometry only."""'),
+             *reads,
+             "    return (",
+             *[f"        {row}," for row in rows],
+             "    )",
+             "",
+             "",
+             "#: the base parameters (derive/base_parameters.py): pi_b = matrix @ pi, tau = Y pi = Yb pi_b with",
+             "#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity (base_parameter_matrix(p) at others);",
+             "#: valid for gravity whose zero components are those of gravity_pattern False; exact: regrouping",
+             "#: found in exact arithmetic (then the matrix follows the lengths and gravity of p)",
              "BASE_PARAMETERS = {",
              f"    'names': {tuple(base.names)!r},",
              "    'expressions': (",
@@ -325,9 +355,7 @@ def module_source(base: BaseSet, geometry: dict, gravity_symbols: list, gravity_
              *[f"        {t!r}," for t in base.latex],
              "    ),",
              f"    'kept': {tuple(base.kept)!r},",
-             "    'matrix': (  # per base parameter: {column of pi: coefficient}, the other entries zero",
-             *[f"        {row!r}," for row in matrix],
-             "    ),",
+             "    'matrix': base_parameter_matrix(PARAMS),",
              f"    'exact': {base.exact!r},",
              f"    'gravity_pattern': {tuple(float(v) != 0.0 for v in gravity_values)!r},",
              f"    'gravity_dependent': {base.gravity!r},",

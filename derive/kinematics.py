@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 from sympy.simplify.fu import TR10i
 
+from scara_sym import geometry_params
 from scara_sym.spec import GLOBAL_PARAMS, LINK_PARAMS, RobotSpec
 
 
@@ -53,8 +54,16 @@ class Symbols:
     q: list[sp.Symbol]
     qd: list[sp.Symbol]
     qdd: list[sp.Symbol]
-    params: list[sp.Symbol]  # the parameter vector p, in RobotSpec.param_names() order
+    params: list[sp.Symbol]  # the dynamic part of p, in RobotSpec.dynamic_param_names() order
     consts: dict[sp.Symbol, float] = field(default_factory=dict)  # lengths and their values
+    names: tuple[str, ...] = ()  # the whole p's names (RobotSpec.param_names(): the lengths after gravity)
+
+    def index(self) -> dict[sp.Symbol, int]:
+        """Symbol -> its entry of p: the dynamic parameters, and the lengths (`consts`, a1 is p's a_1)."""
+        out = {s: i for i, s in enumerate(self.params)}
+        pos = {geometry_params.symbol_name(nm): i for i, nm in enumerate(self.names)}
+        out.update({s: pos[s.name] for s in self.consts if s.name in pos})
+        return out
 
     def link(self, i: int, name: str) -> sp.Symbol:
         """Dynamic parameter `name` (see LINK_PARAMS) of link i (0-based)."""
@@ -67,14 +76,14 @@ class Symbols:
 
 def make_symbols(spec: RobotSpec) -> Symbols:
     """The symbols of a derivation: q, qd, qdd (n each, real) and the parameter vector p
-    (15 n + 3, `spec.param_names()`); `consts` is filled by `derive_kinematics` with the lengths."""
+    (15 n + 3, `spec.dynamic_param_names()`); `consts` is filled by `derive_kinematics` with the lengths."""
     n = spec.n
     q = [sp.Symbol(f"q{i + 1}", real=True) for i in range(n)]
     qd = [sp.Symbol(f"qd{i + 1}", real=True) for i in range(n)]
     qdd = [sp.Symbol(f"qdd{i + 1}", real=True) for i in range(n)]
-    params = [sp.Symbol(name, real=True) for name in spec.param_names()]
+    params = [sp.Symbol(name, real=True) for name in spec.dynamic_param_names()]
     assert len(params) == n * len(LINK_PARAMS) + len(GLOBAL_PARAMS)
-    return Symbols(n=n, q=q, qd=qd, qdd=qdd, params=params)
+    return Symbols(n=n, q=q, qd=qd, qdd=qdd, params=params, names=spec.param_names())
 
 
 def rot_x(a) -> sp.Matrix:

@@ -282,12 +282,12 @@ def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str
     inputs = ["q", "qd", "qdd"] if name == "inverse_dynamics" else ["q"]
     b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          {s: i for i, s in enumerate(sym.params)}, {})
+                          sym.index(), {})
 
 
 def _builder_text(sym, dyn, b: Builder) -> str:
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          {s: i for i, s in enumerate(sym.params)},
+                          sym.index(),
                           {s: i for i, (s, _) in enumerate(dyn.groups.order)})
 
 
@@ -335,7 +335,7 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     sources = sources or {}
     names = {s: s.name for s in sym.params}
     printer = CasadiPrinter(names)
-    param_index = {s: i for i, s in enumerate(sym.params)}
+    param_index = sym.index()
     group_syms = [s for s, _ in d.dyn.groups.order]
     group_index = {s: i for i, s in enumerate(group_syms)}
     out = [header_text(VERSION, spec.source, spec.text_sha256, command)]
@@ -348,10 +348,8 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     out.append("PARAM_NAMES = (\n" + "".join(f"    {nm!r},\n" for nm in spec.param_names()) + ")\n")
     out.append("#: the robot file's parameter vector, in PARAM_NAMES order\nPARAMS = (\n"
                + "".join(f"    {float(v)!r},  # {nm}\n" for nm, v in zip(spec.param_names(), spec.params())) + ")\n\n")
-    out.append("# lengths of the D-H table (m), kept as names in the closed forms\n")
-    for s in sorted(sym.consts, key=lambda s: s.name):
-        out.append(f"{s.name} = {float(sym.consts[s])!r}\n")
-    out.append("\n\ndef groups(p):\n    \"\"\"Parameter groups k (each a polynomial in p) the closed forms are written in.\"\"\"\n")
+    out.append("# the lengths (a1 is p's a_1, ...) stay names in the closed forms, read from p by each builder\n")
+    out.append("\ndef groups(p):\n    \"\"\"Parameter groups k (each a polynomial in p) the closed forms are written in.\"\"\"\n")
     used = set()
     for _, e in d.dyn.groups.order:
         used |= e.free_symbols
@@ -361,7 +359,7 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
         out.append(f"    {s.name} = {printer.doprint(e)}\n")
     out.append("    return [" + ", ".join(s.name for s in group_syms) + "]\n")
     out.append(ik_geometry_source(d))
-    out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity))
+    out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity, sym.index()))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
         text = sources[b.name] if b.name in sources else builder_source(b, printer, unpack, param_index, group_index)
@@ -384,7 +382,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
         b = next(b for b in d.builders if b.name == name)
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
-                          {s: i for i, s in enumerate(sym.params)},
+                          sym.index(),
                           {s: i for i, (s, _) in enumerate(d.dyn.groups.order)})
 
 
@@ -430,24 +428,35 @@ def _worker_pool(d: Derivation):
 
 
 def ik_geometry_source(d: Derivation) -> str:
-    """IK_GEOMETRY: the numbers of the SCARA-family geometry (see derive/inverse_kinematics.py)."""
+    """ik_geometry(p): the SCARA-family geometry (derive/inverse_kinematics.py) as numbers of the
+    parameter vector p (the lengths in it), and IK_GEOMETRY, its value at the robot file's PARAMS."""
     if d.ik is None:
         return "\n\n#: not a SCARA-family chain: no closed-form inverse kinematics\nIK_GEOMETRY = None\n"
-    ik, vals = d.ik, {s: v for s, v in d.sym.consts.items()}
+    ik, index = d.ik, d.sym.index()
 
     def num(e):
-        return repr(float(sp.N(sp.sympify(e).xreplace(vals), 30)))
+        e = sp.sympify(e)
+        if not e.free_symbols:
+            return repr(float(sp.N(e, 30)))
+        return f"float({sp.pycode(e, fully_qualified_modules=True)})"
 
     fields = [("order", repr(ik.order)), ("arm", repr(ik.arm)), ("prismatic", repr(ik.prismatic)),
               ("signs", repr(ik.signs)), ("c0", f"({num(ik.c0[0])}, {num(ik.c0[1])})"),
               ("l1", num(ik.l1)), ("l2", num(ik.l2)), ("b1", num(ik.b[0])), ("b2", num(ik.b[1])),
               ("u3", f"({num(ik.u[2][0])}, {num(ik.u[2][1])})"), ("psi0", num(ik.psi0)), ("z0", num(ik.z0)),
               ("tool_down", repr(ik.tool_down))]
-    body = "".join(f"    {k!r}: {v},\n" for k, v in fields)
-    return ("\n\n#: SCARA-family geometry behind the closed-form IK: joints arm = (r1, r2, r3) and prismatic,\n"
-            "#: axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool offset u3 from\n"
-            "#: the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (see derive/inverse_kinematics.py)\n"
-            "IK_GEOMETRY = {\n" + body + "}\n")
+    used = set().union(*(sp.sympify(e).free_symbols for e in (*ik.c0, ik.l1, ik.l2, *ik.b, *ik.u[2], ik.psi0, ik.z0)))
+    unknown = sorted(s.name for s in used if s not in index)
+    if unknown:
+        raise DerivationError(f"{d.spec.name}: the IK geometry depends on {', '.join(unknown)}, no entry of p")
+    reads = "".join(f"    {s.name} = p[{index[s]}]\n" for s in sorted(used, key=lambda s: index[s]))
+    body = "".join(f"        {k!r}: {v},\n" for k, v in fields)
+    return ("\n\ndef ik_geometry(p):\n"
+            '    """SCARA-family geometry behind the closed-form IK, from the lengths in p: joints arm = (r1, r2, r3)\n'
+            "    and prismatic, axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool\n"
+            "    offset u3 from the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (derive/inverse_kinematics.py)\n"
+            '    """\n' + reads + "    return {\n" + body + "    }\n\n\n"
+            "#: ik_geometry at the robot file's parameters\nIK_GEOMETRY = ik_geometry(PARAMS)\n")
 
 
 def _import_file(path: Path, name: str):

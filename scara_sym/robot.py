@@ -23,6 +23,7 @@ import numpy as np
 from ._calls import FastFunction
 from .compiled import select_backend
 from .derive import quantities  # the table of quantities (plain Python, no sympy)
+from . import geometry_params
 from .function_cache import cached_functions, cached_module_code
 from .errors import GeneratedCodeError, InputError, RobotFileError, ScaraSymError
 from .spec import LINK_PARAMS, PARAM_RULES, RobotSpec, inertia_problem, parse_robot
@@ -182,6 +183,9 @@ class Robot:
         p = p.copy()
         for key, value in changes.items():
             if key not in self.param_names:
+                structure = geometry_params.zero_length_hint(self.spec.convention, self.spec.joints, key)
+                if structure:
+                    raise InputError(f"{self.name}: {structure}")
                 close = difflib.get_close_matches(key, self.param_names, n=1)
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 raise InputError(f"{self.name}: no parameter {key!r}{hint}; the names are {', '.join(self.param_names)}")
@@ -338,26 +342,37 @@ class Robot:
             data = getattr(self.module, "BASE_PARAMETERS", None)
             if data is None:
                 raise GeneratedCodeError(f"{self.name}: the generated module has no BASE_PARAMETERS; re-derive")
-            gravity = tuple(float(g) for g in self.params[-3:])
+            gravity = tuple(float(g) for g in self.spec.gravity)
             pattern = tuple(g != 0.0 for g in gravity)
             if pattern != tuple(data["gravity_pattern"]):
                 raise ScaraSymError(f"{self.name}: the base parameters were derived for gravity whose non-zero components "
                                     f"(x, y, z) are {data['gravity_pattern']}; this robot's gravity {list(gravity)} has "
                                     f"others: re-derive a robot file with this gravity")
-            derived = tuple(float(x) for x in self.module.PARAMS[-3:])
-            if data["gravity_dependent"] and gravity != derived:
-                raise ScaraSymError(f"{self.name}: a base parameter's coefficient depends on gravity (e.g. a force along "
-                                    f"gravity regrouped with the masses), derived at {list(derived)}; this robot's gravity "
-                                    f"is {list(gravity)}: re-derive a robot file with this gravity")
+            derived = dict(zip(self.module.PARAM_NAMES, self.module.PARAMS))
+            now = dict(zip(self.param_names, self.params))
+            lengths = [nm for nm, _, _, _ in geometry_params.length_entries(self.spec.convention, self.spec.joints)]
+            follows = data["exact"]  # the matrix is a function of the lengths and gravity in p
+            moved = [nm for nm in ([*lengths, "gx", "gy", "gz"] if not follows else []) if now[nm] != derived[nm]
+                     and (nm in lengths or data["gravity_dependent"])]
+            if moved:
+                raise ScaraSymError(f"{self.name}: the base parameters' coefficients were found in floating point at the "
+                                    f"robot file's geometry and gravity; this robot's {', '.join(f'{nm} = {now[nm]:g}' for nm in moved)} "
+                                    f"differ{'s' if len(moved) == 1 else ''} (derived at "
+                                    f"{', '.join(f'{derived[nm]:g}' for nm in moved)}): re-derive a robot file with these numbers")
             k = 14 * self.n
             matrix = np.zeros((len(data["names"]), k))
-            for r, row in enumerate(data["matrix"]):
+            rows = self.module.base_parameter_matrix(self.params) if follows else data["matrix"]
+            for r, row in enumerate(rows):
                 for c, v in row.items():
                     matrix[r, c] = v
+            if not np.all(np.isfinite(matrix)):
+                raise ScaraSymError(f"{self.name}: the base parameters' matrix is not finite at this geometry (a "
+                                    f"regrouping coefficient has a pole there): re-derive a robot file with these lengths")
             self._base_parameters = BaseParameters(
                 names=tuple(data["names"]), expressions=tuple(data["expressions"]), latex=tuple(data["latex"]),
                 matrix=matrix, standard_names=standard_names(self.n), identifiable=np.any(matrix != 0, axis=0),
-                geometry=tuple(data["geometry"]), needs_motion=tuple(data.get("needs_motion", ())))
+                geometry=tuple((geometry_params.symbol_name(nm), float(now[nm])) for nm in sorted(
+                    lengths, key=geometry_params.symbol_name)), needs_motion=tuple(data.get("needs_motion", ())))
         return self._base_parameters
 
     # -- simulation -------------------------------------------------------------------------------
@@ -416,8 +431,8 @@ class Robot:
                                     f"closed-form inverse kinematics")
             from .ik import ScaraIK
 
-            self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), self.module.IK_GEOMETRY,
-                                      self._backend)
+            geometry = self.module.ik_geometry(self.params)  # at the lengths of p
+            self._ik_solver = ScaraIK(self, FastFunction(self.functions["ik"], self._backend), geometry, self._backend)
         return self._ik_solver
 
 

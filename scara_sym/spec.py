@@ -30,6 +30,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .errors import RobotFileError, RobotFileWarning
+from . import geometry_params
 
 IDENTITY4 = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
@@ -169,38 +170,63 @@ class RobotSpec:
         return tuple(j.unit(kind) for j in self.joints)
 
     def params(self) -> tuple[float, ...]:
-        """The parameter vector p: each joint's LINK_PARAMS block, then gravity."""
+        """The parameter vector p: each joint's LINK_PARAMS block, gravity, then the geometry
+        (scara_sym.geometry_params: the non-zero lengths, then each joint's qmin, qmax)."""
         out: list[float] = []
         for j in self.joints:
             out.extend(j.params())
         out.extend(self.gravity)
+        out.extend(geometry_params.values(self.convention, self.joints))
         return tuple(out)
 
     def param_names(self) -> tuple[str, ...]:
+        """Names of p: m_1 ... Tc_neg_n, gx, gy, gz, the lengths (a_1, d_1, ...; x_1, ... of general
+        frames), qmin_1, qmax_1, ... (docs/conventions.md, The parameter vector)."""
+        return self.dynamic_param_names() + tuple(geometry_params.names(self.convention, self.joints))
+
+    def dynamic_param_names(self) -> tuple[str, ...]:
+        """The first 15 n + 3 names of p: the joints' LINK_PARAMS blocks and gravity."""
         names = [f"{p}_{i + 1}" for i in range(self.n) for p in LINK_PARAMS]
         return tuple(names + list(GLOBAL_PARAMS))
 
     def with_params(self, p, context: str = "with_params") -> "RobotSpec":
-        """The same robot with the dynamic parameters of vector p (LINK_PARAMS blocks, then gravity),
-        validated by the rules the file reader applies (PARAM_RULES, inertia_problem, reflected_problem);
-        a failure raises RobotFileError naming `context`, the parameter (e.g. "Jm_1"), its value and the rule."""
+        """The same robot with the parameters of vector p (param_names order; or only its first 15 n + 3
+        dynamic entries, the geometry kept), validated by the rules the file reader applies (PARAM_RULES,
+        inertia_problem, reflected_problem; lengths non-zero with the file's sign, qmin < qmax); a failure
+        raises RobotFileError naming `context`, the parameter (e.g. "Jm_1"), its value and the rule."""
         try:
             p = [float(x) for x in p]
         except (TypeError, ValueError) as e:
             raise RobotFileError(f"{context}: the parameter vector must be numbers ({e})") from None
         k = len(LINK_PARAMS)
-        if len(p) != k * self.n + len(GLOBAL_PARAMS):
-            raise RobotFileError(f"{context}: a parameter vector of {k * self.n + len(GLOBAL_PARAMS)} numbers "
-                                 f"({k} per joint for {self.n} joints, then {', '.join(GLOBAL_PARAMS)}) is expected, "
-                                 f"got {len(p)}")
         names = self.param_names()
+        n_dyn = k * self.n + len(GLOBAL_PARAMS)
+        if len(p) == n_dyn:
+            p = p + list(self.params()[n_dyn:])
+        if len(p) != len(names):
+            raise RobotFileError(f"{context}: a parameter vector of {len(names)} numbers "
+                                 f"({k} per joint for {self.n} joints, then {', '.join(GLOBAL_PARAMS)}, then "
+                                 f"{len(names) - n_dyn} of the geometry) is expected, got {len(p)}")
+        old = dict(zip(names, self.params()))
         for idx, (name, v) in enumerate(zip(names, p)):
-            base = LINK_PARAMS[idx % k] if idx < k * self.n else name
-            i = idx // k
-            what = PARAM_RULES[base][0].format(i=f"{i + 1} ({self.joints[i].name})" if idx < k * self.n else "")
+            base = LINK_PARAMS[idx % k] if idx < k * self.n else geometry_params.kind(name) if idx >= n_dyn else name
+            i = idx // k if idx < k * self.n else int(name.rsplit("_", 1)[1]) - 1 if base in ("qmin", "qmax") else -1
+            what = PARAM_RULES[base][0].format(i=f"{i + 1} ({self.joints[i].name})" if i >= 0 else "")
             problem = "is not a finite number" if not math.isfinite(v) else param_problem(base, v)
+            if not problem and base in geometry_params.LENGTH_KINDS and not v * old[name] > 0:
+                problem = (f"must be non-zero with the robot file's sign ({old[name]:.10g}): the closed forms "
+                           f"(the IK's sqrt({geometry_params.symbol_name(name)}^2)) assume it; change the sign or "
+                           f"remove the length in the robot file and derive")
+            if not problem and base in ("qmin", "qmax") and self.joints[i].type == "prismatic":
+                problem = _length(v)
             if problem:
                 raise RobotFileError(f"{context}: {name} = {v:.10g} {problem} ({what})")
+        new = dict(zip(names[n_dyn:], p[n_dyn:]))
+        for i, j in enumerate(self.joints):
+            lo, hi = new[f"qmin_{i + 1}"], new[f"qmax_{i + 1}"]
+            if not lo < hi:
+                raise RobotFileError(f"{context}: qmin_{i + 1} = {lo:.10g} must be below qmax_{i + 1} = {hi:.10g} "
+                                     f"(the limits of joint {i + 1} ({j.name}), by {lo - hi:.3g} {j.unit('position')})")
         joints = []
         for i, j in enumerate(self.joints):
             b = dict(zip(LINK_PARAMS, p[i * k:(i + 1) * k]))
@@ -215,7 +241,8 @@ class RobotSpec:
                 raise RobotFileError(f"{context}: {reflected[0]}_{i + 1} of joint {i + 1} ({j.name}): {reflected[1]}")
             motor = replace(j.motor, Jm=b["Jm"], G=b["G"], B=b["B"], Tc=(b["Tc_pos"], b["Tc_neg"]))
             joints.append(replace(j, mass=b["m"], com=(b["rx"], b["ry"], b["rz"]), inertia=inertia, motor=motor))
-        gravity = tuple(p[k * self.n:])
+        joints = list(geometry_params.with_geometry(self.convention, joints, new))
+        gravity = tuple(p[k * self.n:n_dyn])
         return replace(self, joints=tuple(joints), gravity=gravity)  # type: ignore[arg-type]
 
     def without_motors(self) -> "RobotSpec":
@@ -312,8 +339,14 @@ PARAM_RULES: dict[str, tuple[str, Rule]] = {
     "gx": ("gravity x", _gravity),
     "gy": ("gravity y", _gravity),
     "gz": ("gravity z", _gravity),
+    # the geometry (scara_sym.geometry_params); with_params adds: a length keeps its non-zero sign, a
+    # prismatic joint's limits are lengths, qmin < qmax
+    **{x: (f"length {x} of the {'D-H table' if x in 'ad' else 'joint frames'}{{i}}", _length) for x in "adxyz"},
+    "qmin": ("lower limit of joint {i}", _angle),
+    "qmax": ("upper limit of joint {i}", _angle),
 }
-assert set(PARAM_RULES) == set(LINK_PARAMS) | set(GLOBAL_PARAMS)
+assert set(PARAM_RULES) == (set(LINK_PARAMS) | set(GLOBAL_PARAMS) | set(geometry_params.LENGTH_KINDS)
+                            | set(geometry_params.LIMIT_KINDS))
 
 
 def param_problem(name: str, value: float) -> str | None:

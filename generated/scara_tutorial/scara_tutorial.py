@@ -78,6 +78,18 @@ PARAM_NAMES = (
     'gx',
     'gy',
     'gz',
+    'd_1',
+    'a_1',
+    'a_2',
+    'd_4',
+    'qmin_1',
+    'qmax_1',
+    'qmin_2',
+    'qmax_2',
+    'qmin_3',
+    'qmax_3',
+    'qmin_4',
+    'qmax_4',
 )
 #: the robot file's parameter vector, in PARAM_NAMES order
 PARAMS = (
@@ -144,14 +156,21 @@ PARAMS = (
     0.0,  # gx
     0.0,  # gy
     -9.81,  # gz
+    0.3,  # d_1
+    0.25,  # a_1
+    0.2,  # a_2
+    0.1,  # d_4
+    -3.141592653589793,  # qmin_1
+    3.141592653589793,  # qmax_1
+    -3.141592653589793,  # qmin_2
+    3.141592653589793,  # qmax_2
+    0.0,  # qmin_3
+    0.2,  # qmax_3
+    -3.141592653589793,  # qmin_4
+    3.141592653589793,  # qmax_4
 )
 
-# lengths of the D-H table (m), kept as names in the closed forms
-a1 = 0.25
-a2 = 0.2
-d1 = 0.3
-d4 = 0.1
-
+# the lengths (a1 is p's a_1, ...) stay names in the closed forms, read from p by each builder
 
 def groups(p):
     """Parameter groups k (each a polynomial in p) the closed forms are written in."""
@@ -186,6 +205,10 @@ def groups(p):
     gx = p[60]
     gy = p[61]
     gz = p[62]
+    d1 = p[63]
+    a1 = p[64]
+    a2 = p[65]
+    d4 = p[66]
     k0 = Izz_1 + Izz_2 + Izz_3 + Izz_4 + Jm_1*G_1**2 + m_1*rx_1**2 + m_1*ry_1**2 + m_2*a1**2 + m_2*rx_2**2 + m_2*ry_2**2 + m_3*a1**2 + m_3*a2**2 + m_3*rx_3**2 + m_3*ry_3**2 + m_4*a1**2 + m_4*a2**2 + m_4*rx_4**2 + m_4*ry_4**2 + 2*a2*m_3*rx_3
     k1 = a1*a2*m_3 + a1*a2*m_4 + a1*m_2*rx_2 + a1*m_3*rx_3
     k2 = a1*m_2*ry_2 + a1*m_3*ry_3
@@ -205,29 +228,72 @@ def groups(p):
     return [k0, k1, k2, k3, k4, k5, k6, k7, k8, k9, k10, k11, k12, k13, k14, k15]
 
 
-#: SCARA-family geometry behind the closed-form IK: joints arm = (r1, r2, r3) and prismatic,
-#: axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool offset u3 from
-#: the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (see derive/inverse_kinematics.py)
-IK_GEOMETRY = {
-    'order': 'RRPR',
-    'arm': (0, 1, 3),
-    'prismatic': 2,
-    'signs': (1, 1, 1, 1),
-    'c0': (0.0, 0.0),
-    'l1': 0.25,
-    'l2': 0.2,
-    'b1': 0.0,
-    'b2': 0.0,
-    'u3': (0.0, 0.0),
-    'psi0': 0.0,
-    'z0': 0.4,
-    'tool_down': False,
-}
+def ik_geometry(p):
+    """SCARA-family geometry behind the closed-form IK, from the lengths in p: joints arm = (r1, r2, r3)
+    and prismatic, axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool
+    offset u3 from the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (derive/inverse_kinematics.py)
+    """
+    d1 = p[63]
+    a1 = p[64]
+    a2 = p[65]
+    d4 = p[66]
+    return {
+        'order': 'RRPR',
+        'arm': (0, 1, 3),
+        'prismatic': 2,
+        'signs': (1, 1, 1, 1),
+        'c0': (0.0, 0.0),
+        'l1': float(a1),
+        'l2': float(a2),
+        'b1': 0.0,
+        'b2': 0.0,
+        'u3': (0.0, 0.0),
+        'psi0': 0.0,
+        'z0': float(d1 + d4),
+        'tool_down': False,
+    }
+
+
+#: ik_geometry at the robot file's parameters
+IK_GEOMETRY = ik_geometry(PARAMS)
+
+
+def base_parameter_matrix(p):
+    """The base parameters' matrix (per base parameter: {column of pi: coefficient}, the other
+    entries zero) at the lengths and gravity of the parameter vector p (exact: a function of them)."""
+    gz = p[62]
+    a1 = p[64]
+    a2 = p[65]
+    return (
+        {9: 1.0, 10: 1.0, 14: float(a1**2), 28: float(a1**2), 42: float(a1**2)},
+        {11: 1.0},
+        {12: 1.0},
+        {13: 1.0},
+        {15: 1.0, 28: float(a2), 29: 1.0, 42: float(a2)},
+        {16: 1.0, 30: 1.0},
+        {23: 1.0, 28: float(a2**2), 29: float(2*a2), 37: 1.0, 42: float(a2**2)},
+        {24: 1.0},
+        {25: 1.0},
+        {26: 1.0},
+        {27: 1.0},
+        {28: 1.0, 38: 1.0, 42: 1.0},
+        {39: 1.0},
+        {40: 1.0},
+        {28: float(-gz), 41: 1.0, 42: float(-gz)},
+        {43: 1.0},
+        {44: 1.0},
+        {51: 1.0},
+        {52: 1.0},
+        {53: 1.0},
+        {54: 1.0},
+        {55: 1.0},
+    )
 
 
 #: the base parameters (derive/base_parameters.py): pi_b = matrix @ pi, tau = Y pi = Yb pi_b with
-#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity; valid for gravity whose zero
-#: components are those of gravity_pattern False; exact: regrouping found in exact arithmetic
+#: Yb = Y[:, kept]; matrix at this robot's geometry and gravity (base_parameter_matrix(p) at others);
+#: valid for gravity whose zero components are those of gravity_pattern False; exact: regrouping
+#: found in exact arithmetic (then the matrix follows the lengths and gravity of p)
 BASE_PARAMETERS = {
     'names': ('Izz1R', 'Fv1', 'Fc1', 'Fo1', 'mx2R', 'my2R', 'Izz2R', 'Ia2', 'Fv2', 'Fc2', 'Fo2', 'Ia3R', 'Fv3', 'Fc3', 'Fo3R', 'mx4', 'my4', 'Izz4', 'Ia4', 'Fv4', 'Fc4', 'Fo4'),
     'expressions': (
@@ -279,30 +345,7 @@ BASE_PARAMETERS = {
         'F_{o4}',
     ),
     'kept': (9, 11, 12, 13, 15, 16, 23, 24, 25, 26, 27, 38, 39, 40, 41, 43, 44, 51, 52, 53, 54, 55),
-    'matrix': (  # per base parameter: {column of pi: coefficient}, the other entries zero
-        {9: 1.0, 10: 1.0, 14: 0.0625, 28: 0.0625, 42: 0.0625},
-        {11: 1.0},
-        {12: 1.0},
-        {13: 1.0},
-        {15: 1.0, 28: 0.2, 29: 1.0, 42: 0.2},
-        {16: 1.0, 30: 1.0},
-        {23: 1.0, 28: 0.04000000000000001, 29: 0.4, 37: 1.0, 42: 0.04000000000000001},
-        {24: 1.0},
-        {25: 1.0},
-        {26: 1.0},
-        {27: 1.0},
-        {28: 1.0, 38: 1.0, 42: 1.0},
-        {39: 1.0},
-        {40: 1.0},
-        {28: 9.81, 41: 1.0, 42: 9.81},
-        {43: 1.0},
-        {44: 1.0},
-        {51: 1.0},
-        {52: 1.0},
-        {53: 1.0},
-        {54: 1.0},
-        {55: 1.0},
-    ),
+    'matrix': base_parameter_matrix(PARAMS),
     'exact': True,
     'gravity_pattern': (False, False, True),
     'gravity_dependent': True,
@@ -317,6 +360,10 @@ def _fk(q, p, k):
     q2 = q[1]
     q3 = q[2]
     q4 = q[3]
+    d1 = p[63]
+    a1 = p[64]
+    a2 = p[65]
+    d4 = p[66]
     x0 = q1 + q2
     x1 = x0 + q4
     x2 = ca.cos(x1)
@@ -333,6 +380,10 @@ def _link_frames(q, p, k):
     q2 = q[1]
     q3 = q[2]
     q4 = q[3]
+    d1 = p[63]
+    a1 = p[64]
+    a2 = p[65]
+    d4 = p[66]
     x0 = ca.cos(q1)
     x1 = ca.sin(q1)
     x2 = q1 + q2
@@ -360,6 +411,8 @@ def _jacobian(q, p, k):
     """Geometric Jacobian of the tool point in the world frame: [v; omega] = J(q) qd"""
     q1 = q[0]
     q2 = q[1]
+    a1 = p[64]
+    a2 = p[65]
     x0 = q1 + q2
     x1 = a2*ca.sin(x0)
     x2 = a2*ca.cos(x0)
@@ -376,6 +429,8 @@ def _mass_matrix(q, p, k):
     m_4 = p[45]
     rx_4 = p[46]
     ry_4 = p[47]
+    a1 = p[64]
+    a2 = p[65]
     k0 = k[0]
     k1 = k[1]
     k2 = k[2]
@@ -420,6 +475,8 @@ def _coriolis(q, qd, p, k):
     m_4 = p[45]
     rx_4 = p[46]
     ry_4 = p[47]
+    a1 = p[64]
+    a2 = p[65]
     k1 = k[1]
     k2 = k[2]
     x0 = ca.sin(q2)
@@ -544,6 +601,8 @@ def _inverse_dynamics(q, qd, qdd, p, k):
     B_4 = p[57]
     Tc_pos_4 = p[58]
     Tc_neg_4 = p[59]
+    a1 = p[64]
+    a2 = p[65]
     k0 = k[0]
     k1 = k[1]
     k2 = k[2]
@@ -614,6 +673,8 @@ def _kinetic_energy(q, qd, p, k):
     m_4 = p[45]
     rx_4 = p[46]
     ry_4 = p[47]
+    a1 = p[64]
+    a2 = p[65]
     k0 = k[0]
     k1 = k[1]
     k2 = k[2]
@@ -687,6 +748,8 @@ def _regressor(q, qd, qdd, p, k):
     gx = p[60]
     gy = p[61]
     gz = p[62]
+    a1 = p[64]
+    a2 = p[65]
     x0 = ca.sin(q1)
     x1 = x0*gx
     x2 = ca.cos(q1)
@@ -759,6 +822,10 @@ def _ik(pose, p, k):
     y = pose[1]
     z = pose[2]
     yaw = pose[3]
+    d1 = p[63]
+    a1 = p[64]
+    a2 = p[65]
+    d4 = p[66]
     x0 = ca.atan2(y, x)
     x1 = x**2
     x2 = y**2
