@@ -100,7 +100,7 @@ def test_the_shipped_example_reads():
 
 
 BAD = [
-    ("\n[[variable]]\nname = \"a_2\"\nvalues = [0.2, 0.3]\n", "variable[1] (a_2).name", "geometry"),
+    ("\n[[variable]]\nname = \"a_3\"\nvalues = [0.2, 0.3]\n", "variable[1] (a_3).name", "zero in the robot file"),
     ("\n[[variable]]\nname = \"d1\"\nvalues = [0.2, 0.3]\n", "variable[1] (d1).name", "new derivation"),
     ("\n[[variable]]\nname = \"m_7\"\nvalues = [0.2]\n", "variable[1] (m_7).name", "did you mean"),
     ("\n[[variable]]\nname = \"m_2\"\nvalues = [0.0, 1.0]\n", "variable[1] (m_2)", "m_2 = 0"),

@@ -155,7 +155,7 @@ class Context:
                 p[self.index[f"G_{j}"]] = inputs[f"G_{j}"]
         mass = inputs.get("payload", 0.0)
         if mass > 0:
-            k = len(p) - 3 - 15  # the last link's block: m, r, I come first
+            k = self.index[f"m_{self.robot.n}"]  # the last link's block: m, r, I come first
             block = tuple(p[k:k + 10])
             key = (block, mass)
             if key not in self._payload:  # one Robot build when the last link is the file's, two otherwise

@@ -26,8 +26,9 @@ the field (docs/study.md is the reference).
     [[task]]                          # type = "cycle", "trajectory" or "workspace"
     ...
 
-Nothing in the file is evaluated. Geometry (D-H lengths a, d and the stroke) is not a parameter of
-the generated Functions yet: a variable that names one is refused with the reason (GEOMETRY).
+Nothing in the file is evaluated. The non-zero lengths (a_1, d_1, ...) and the joint limits (qmin_i,
+qmax_i) are entries of the parameter vector, varied like the masses; other geometry (angles, lengths
+zero in the robot file) is refused with the reason (GEOMETRY).
 """
 from __future__ import annotations
 
@@ -40,6 +41,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import geometry_params
 from ..errors import RobotFileError
 from ..spec import PARAM_RULES, RobotSpec, TableReader, parse_robot
 from .errors import StudyError, StudyFileError
@@ -53,11 +55,11 @@ SAMPLING_METHODS = ("random", "lhs")
 MOTOR_FIELDS = ("name", "Jm", "peak_torque", "rated_torque", "max_speed", "B", "Tc")
 #: the most designs a study may expand to (a typo in a step should not fill the disk)
 MAX_DESIGNS = 10_000_000
-#: why a geometry variable is refused (and what to do meanwhile)
-GEOMETRY = ("link lengths and offsets (the D-H a, d, theta, alpha) and the joint limits (the stroke) are not "
-            "parameters of the generated Functions yet, so a design that changes them needs a new derivation "
-            "(issue 16, 'geometry as parameters'); vary them by writing one robot file per geometry and running "
-            "one study on each")
+#: what geometry a study can vary, and why the rest is refused
+GEOMETRY = ("the non-zero lengths (a_1, d_1, ...; x_1, ... of general joint frames) and the joint limits (qmin_i, "
+            "qmax_i: the stroke) are entries of the parameter vector and can be varied; angles (alpha, theta, offset) "
+            "and lengths that are zero in the robot file are structure: a design that changes them needs a new "
+            "derivation, so write one robot file per such geometry and run one study on each")
 _GEOMETRY_NAMES = re.compile(r"^(a|d|alpha|theta|offset|qlim|stroke|qlim_lo|qlim_hi|lower|upper)(_?\d+)?$")
 
 
@@ -317,7 +319,8 @@ def _variables(rd: _Reader, doc: dict, spec: RobotSpec) -> tuple:
         elif name in names:
             kind = "param"
         elif _GEOMETRY_NAMES.match(name):
-            raise rd.fail(f"{where}.name", f"{name!r} is geometry, which a study cannot vary yet: {GEOMETRY}")
+            why = geometry_params.zero_length_hint(spec.convention, spec.joints, name) or GEOMETRY
+            raise rd.fail(f"{where}.name", f"{name!r} is geometry that is no parameter of {spec.name}: {why}")
         else:
             close = difflib.get_close_matches(name, [*names, "payload"], n=1)
             hint = f" (did you mean {close[0]!r}?)" if close else ""
