@@ -6,8 +6,8 @@ with x a submodule is an edge to that submodule. The rules:
 - no import cycle (the cycle is printed);
 - no module imports a private name (a leading underscore, dunders included) of another project
   module; a package-private module (`_calls`) may be imported, its public names used;
-- the bottom layer: scara_sym.errors and scara_sym.version import nothing of the project,
-  scara_sym.spec only scara_sym.errors;
+- the bottom layer: scara_sym.errors, scara_sym.version and scara_sym.geometry_params import nothing of
+  the project, scara_sym.spec only scara_sym.errors and scara_sym.geometry_params;
 - derive/ imports only derive/ and the bottom layer; of the runtime only the entries in
   DERIVE_USERS import derive/ (derive on demand, the `derive` and `info` commands).
 
@@ -27,7 +27,8 @@ PACKAGES = {"scara_sym": "scara_sym", "derive": "scara_sym.derive"}
 #: packages outside the graph that project modules import (the committed generated code)
 OUTSIDE = ("scara_sym.generated",)
 
-BOTTOM = {"scara_sym.errors": set(), "scara_sym.version": set(), "scara_sym.spec": {"scara_sym.errors"}}
+BOTTOM = {"scara_sym.errors": set(), "scara_sym.version": set(), "scara_sym.geometry_params": set(),
+          "scara_sym.spec": {"scara_sym.errors", "scara_sym.geometry_params"}}
 #: the runtime modules that may import derive/: robot derives a robot file on demand (its
 #: `_derive_cached`, the toolkit fingerprint over derive's sources); cli runs `scara-sym derive`
 DERIVE_USERS = {"scara_sym.robot", "scara_sym.cli"}

@@ -138,8 +138,7 @@ def test_api_names_the_generated_module_and_the_commands():
 
     documented = _api_names()
     mod = scara_sym.load(backend="interpreted").module
-    public = {n for n in dir(mod) if not n.startswith("_") and n not in ("ca", "math")
-              and not re.fullmatch(r"[ad]\d+", n)}  # the D-H lengths, named per robot
+    public = {n for n in dir(mod) if not n.startswith("_") and n not in ("ca", "math")}
     assert sorted(public - documented) == []
     text = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
     sub = next(a for a in cli.build_parser()._actions if a.dest == "command")

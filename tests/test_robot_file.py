@@ -627,9 +627,11 @@ def test_params_order(spec):
     assert GLOBAL_PARAMS == ("gx", "gy", "gz")
     p = spec.params()
     names = spec.param_names()
-    assert len(p) == len(names) == 15 * spec.n + 3 == 63
+    geometry = ("d_1", "a_1", "a_2", "d_4") + tuple(f"q{b}_{i}" for i in range(1, 5) for b in ("min", "max"))
+    assert len(p) == len(names) == 15 * spec.n + 3 + len(geometry)
     assert names[:15] == tuple(f"{x}_1" for x in LINK_PARAMS)
-    assert names[-3:] == GLOBAL_PARAMS
+    assert names[15 * spec.n:15 * spec.n + 3] == GLOBAL_PARAMS == spec.dynamic_param_names()[-3:]
+    assert names[15 * spec.n + 3:] == geometry  # the non-zero lengths in chain order, then the limits
     assert len(set(names)) == len(names)
     values = dict(zip(names, p))
     for i, (m, r, inertia, Jm, G, B) in enumerate(SEED_DYNAMICS, start=1):
@@ -637,6 +639,7 @@ def test_params_order(spec):
         assert tuple(values[f"{x}_{i}"] for x in LINK_PARAMS) == block
         assert p[15 * (i - 1): 15 * i] == block
     assert (values["gx"], values["gy"], values["gz"]) == (0.0, 0.0, -9.81)
+    assert [values[x] for x in ("d_1", "a_1", "a_2", "d_4", "qmin_3", "qmax_3")] == [0.3, 0.25, 0.2, 0.1, 0.0, 0.2]
 
 
 def test_without_motors(tmp_path):
@@ -654,7 +657,7 @@ def test_without_motors(tmp_path):
     assert (rigid.name, rigid.gravity, rigid.source, rigid.text_sha256) == \
            (spec.name, spec.gravity, spec.source, spec.text_sha256)
     p = rigid.params()
-    assert len(p) == 63
+    assert len(p) == len(spec.param_names()) and p[60:] == spec.params()[60:]  # gravity and geometry kept
     for i in range(4):
         block = p[15 * i: 15 * (i + 1)]
         assert block[10] == 0.0 and block[12:] == (0.0, 0.0, 0.0)  # Jm, B, Tc_pos, Tc_neg

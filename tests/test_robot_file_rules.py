@@ -173,9 +173,10 @@ def test_with_params_accepts_what_the_reader_accepts(robot):
 
 
 def test_spec_with_params_names_the_context_and_the_vector_length(robot):
-    with pytest.raises(RobotFileError, match=r"^with_params: a parameter vector of 63 numbers .* got 5"):
+    size = len(robot.param_names)
+    with pytest.raises(RobotFileError, match=rf"^with_params: a parameter vector of {size} numbers .* got 5"):
         robot.spec.with_params([1.0] * 5)
-    with pytest.raises(InputError, match=r"with_params: the parameter vector must be 63 numbers .* shape \(5,\)"):
+    with pytest.raises(InputError, match=rf"with_params: the parameter vector must be {size} numbers .* shape \(5,\)"):
         robot.with_params([1.0] * 5)
     with pytest.raises(InputError, match=r"did you mean 'm_4'\?"):
         robot.with_params(mass_4=1.0)
