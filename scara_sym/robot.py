@@ -93,6 +93,9 @@ def read_generated(folder: str | Path) -> tuple[RobotSpec, types.ModuleType, dic
     return spec, mod, manifest
 
 
+#: robot-file words for parameter kinds, for the "did you mean" of with_params
+_FILE_WORDS = {"mass": "m", "gear": "G", "lower": "qmin", "upper": "qmax"}
+
 #: the Functions a Robot method of the same name wraps (quantities.methods())
 _METHODS = tuple(q.name for q in quantities.methods())
 
@@ -186,7 +189,9 @@ class Robot:
                 structure = geometry_params.zero_length_hint(self.spec.convention, self.spec.joints, key)
                 if structure:
                     raise InputError(f"{self.name}: {structure}")
-                close = difflib.get_close_matches(key, self.param_names, n=1)
+                kind, _, idx = key.rpartition("_")  # a robot file's word for a parameter: mass_4 -> m_4
+                close = ([f"{_FILE_WORDS[kind]}_{idx}"] if _FILE_WORDS.get(kind) and f"{_FILE_WORDS[kind]}_{idx}"
+                         in self.param_names else difflib.get_close_matches(key, self.param_names, n=1))
                 hint = f" (did you mean {close[0]!r}?)" if close else ""
                 raise InputError(f"{self.name}: no parameter {key!r}{hint}; the names are {', '.join(self.param_names)}")
             try:
