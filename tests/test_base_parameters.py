@@ -95,7 +95,7 @@ def test_expressions_are_the_matrix(loaded):
         bp = robot.base_parameters
         names = {nm: sp.Symbol(nm) for nm in bp.standard_names}
         values = {sp.Symbol(s): v for s, v in bp.geometry}
-        values.update({sp.Symbol(g): v for g, v in zip(("gx", "gy", "gz"), robot.params[-3:])})
+        values.update({sp.Symbol(g): v for g, v in zip(("gx", "gy", "gz"), robot.spec.gravity)})
         for row, text in zip(bp.matrix, bp.expressions):
             e = sp.sympify(text, locals={**names, **{str(s): s for s in values}}).xreplace(values)
             got = np.array([float(e.diff(names[nm])) for nm in bp.standard_names])
@@ -144,7 +144,7 @@ def test_at_rest_the_coulomb_offset_and_the_stroke_weight_part(loaded):
     qd[:, 2] = 0.0
     pi = robot.standard_parameters()
     diff = robot.regressor(q, qd, qdd) @ pi - robot.base_regressor(q, qd, qdd) @ bp.values(pi)
-    weight = -robot.params[-1] * (robot.spec.joints[2].mass + robot.spec.joints[3].mass)
+    weight = -robot.spec.gravity[2] * (robot.spec.joints[2].mass + robot.spec.joints[3].mass)
     np.testing.assert_allclose(diff[:, 2], weight, rtol=1e-12)
     assert np.abs(diff[:, [0, 1, 3]]).max() < 1e-12
     assert loaded["twisted_arm"].base_parameters.needs_motion == ()
@@ -173,8 +173,14 @@ def test_scara_with_and_without_motors_and_friction(tutorial_derivation, names, 
 def test_a_variant_with_other_gravity_is_refused(loaded):
     robot = loaded["twisted_arm"]
     robot.with_params(gz=-3.7).base_parameters  # the same pattern, no coefficient depends on gravity: fine
-    with pytest.raises(ScaraSymError, match="depends on gravity"):  # Fo3R = Fo3 - gz (m3 + m4)
-        loaded["scara_tutorial"].with_params(gz=-3.7).base_parameters
+    # exact regrouping: the matrix follows gravity (Fo3R = Fo3 - gz (m3 + m4) at gz = -3.7), tau = Y_b pi_b still
+    moon = loaded["scara_tutorial"].with_params(gz=-3.7)
+    bp = moon.base_parameters
+    row = bp.matrix[bp.names.index("Fo3R")]
+    assert row[bp.standard_names.index("m3")] == row[bp.standard_names.index("m4")] == pytest.approx(3.7, abs=1e-15)
+    q, qd, qdd = np.random.default_rng(5).standard_normal((3, 4))
+    np.testing.assert_allclose(moon.base_regressor(q, qd, qdd) @ (bp.matrix @ moon.standard_parameters()),
+                               moon.inverse_dynamics(q, qd, qdd), rtol=1e-12, atol=1e-12)
     tilted = loaded["scara_tutorial"].with_params(gx=1.0)
     with pytest.raises(ScaraSymError, match="re-derive"):
         tilted.base_parameters
