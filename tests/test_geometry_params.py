@@ -183,3 +183,29 @@ samples = 11
         assert row["move.torque_util_q1"] == pytest.approx(
             np.abs(tau[:, 0]).max() / abs(spec.joints[0].motor.G) / spec.joints[0].motor.peak_torque, rel=1e-9)
     assert seen == {(0.22, 0.18), (0.22, 0.24), (0.28, 0.18), (0.28, 0.24)}
+
+
+def test_the_generated_c_takes_the_geometry_in_p(robots, tmp_path):
+    """The committed parametric C (generated/<robot>/<robot>.c), compiled and loaded by CasADi: its
+    Functions take the whole p, lengths included, and follow them (the embedded C keeps them folded)."""
+    import subprocess
+
+    import casadi as ca
+
+    from conftest import have_compiler
+    from scara_sym import compiled
+
+    if not have_compiler():
+        pytest.skip("no C compiler")
+    base = robots["scara_tutorial"]
+    lib = tmp_path / "scara.so"
+    src = base.folder / f"{base.name}.c"
+    subprocess.run([*compiled.find_compiler().command, "-O0", "-shared", "-fPIC", "-o", str(lib), str(src)], check=True)
+    variant = base.with_params(a_1=0.3, a_2=0.15, d_4=0.05)
+    rng = np.random.default_rng(11)
+    for name in ("fk", "mass_matrix", "inverse_dynamics"):
+        f = ca.external(f"{name}_p", str(lib))
+        assert f.sparsity_in(f.n_in() - 1).shape == (len(base.param_names), 1)
+        state = _inputs(variant, rng)
+        args = [state[a.name] for a in quantities.quantity(name).inputs]
+        _close(np.array(f(*args, variant.params)), np.array(variant.functions[name](*args)), f"C {name}_p")

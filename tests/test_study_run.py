@@ -344,10 +344,10 @@ def test_the_command_line(study200, tmp_path, capsys):
     assert main(["study", study200.source, "-o", str(out)]) == 2
     assert "error: " in capsys.readouterr().err
     bad = tmp_path / "bad.toml"
-    bad.write_text(STUDY200.replace('name = "m_4"', 'name = "a_2"'))
+    bad.write_text(STUDY200.replace('name = "m_4"', 'name = "a_3"'))  # a zero length: structure
     assert main(["study", str(bad), "-o", str(tmp_path / "o2")]) == 2
     err = capsys.readouterr().err
-    assert "variable[0] (a_2).name" in err and "geometry" in err and not (tmp_path / "o2").exists()
+    assert "variable[0] (a_3).name" in err and "geometry" in err and not (tmp_path / "o2").exists()
 
 
 def test_plot_pareto(serial, tmp_path):
