@@ -10,6 +10,7 @@ lengths like masses.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -20,11 +21,14 @@ from scara_sym.derive import quantities
 from scara_sym.spec_text import robot_toml
 from scara_sym.workspace import bounds
 
-#: per robot: the lengths changed and a stroke (the prismatic joint's limits) changed with them
+#: per robot: the lengths changed and a stroke (the prismatic joint's limits) changed with them; the
+#: SCARA (modified D-H), the PRRR (standard D-H) and a general-frame double pendulum (origin offsets z_i)
 CHANGES = {
     "scara_tutorial": {"a_1": 0.31, "a_2": 0.17, "d_1": 0.27, "d_4": 0.12, "qmin_3": -0.02, "qmax_3": 0.26},
     "prrr_standard": {"a_2": 0.29, "a_3": 0.21, "d_4": 0.11, "qmax_1": 0.35},
+    "pendulum2": {"z_1": 1.2, "z_2": -0.35, "qmax_2": 2.0},
 }
+PENDULUM = Path(__file__).resolve().parent / "robots" / "urdf" / "pendulum2.urdf"
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +36,9 @@ def pairs(robots, tmp_path_factory):
     """name -> (variant by with_params, the variant's robot file derived afresh)."""
     out = {}
     for name, changes in CHANGES.items():
-        variant = robots[name].with_params(**changes)
+        base = (scara_sym.load(PENDULUM, progress=lambda m: None, backend="interpreted") if name == "pendulum2"
+                else robots[name])
+        variant = base.with_params(**changes)
         path = tmp_path_factory.mktemp("geometry") / f"{name}.toml"
         path.write_text(robot_toml(variant.spec))
         out[name] = (variant, scara_sym.load(path, progress=lambda m: None, backend="interpreted"))
@@ -84,6 +90,9 @@ def test_the_variant_is_the_re_derived_robot(pair):
 
 def test_ik_round_trip_and_workspace_at_the_new_geometry(pair):
     variant, fresh = pair
+    if not fresh.has_closed_form_ik:
+        assert not variant.has_closed_form_ik
+        return
     assert variant.closed_form_ik.g == fresh.closed_form_ik.g
     rng = np.random.default_rng(7)
     lo, hi = variant.qlim.T
