@@ -87,6 +87,28 @@ def zero_length_hint(convention: str, joints, name: str) -> str | None:
             f"(scara-sym derive) to make it a parameter")
 
 
+def problem(joints, old: dict, new: dict, length_rule) -> str | None:
+    """What is wrong with the geometry entries `new` (name -> value) of a robot whose entries are `old`,
+    beyond each value's own rule (PARAM_RULES): a length must stay non-zero with its sign, a prismatic
+    joint's limits obey `length_rule` (value -> what is wrong, or None), qmin < qmax; None when fine."""
+    for name, v in new.items():
+        k = kind(name)
+        if k in LENGTH_KINDS and not v * old[name] > 0:
+            return (f"{name} = {v:.10g} must be non-zero with the robot file's sign ({old[name]:.10g}): the closed "
+                    f"forms (the IK's sqrt({symbol_name(name)}^2)) assume it; change the sign or remove the length "
+                    f"in the robot file and derive")
+        j = joints[int(name.rsplit("_", 1)[1]) - 1] if k in LIMIT_KINDS else None
+        wrong = length_rule(v) if j is not None and j.type == "prismatic" else None
+        if wrong:
+            return f"{name} = {v:.10g} {wrong} (the {k} of prismatic joint {name.rsplit('_', 1)[1]} ({j.name}))"
+    for i, j in enumerate(joints):
+        lo, hi = new[f"qmin_{i + 1}"], new[f"qmax_{i + 1}"]
+        if not lo < hi:
+            return (f"qmin_{i + 1} = {lo:.10g} must be below qmax_{i + 1} = {hi:.10g} (the limits of joint {i + 1} "
+                    f"({j.name}), by {lo - hi:.3g} {j.unit('position')})")
+    return None
+
+
 def with_geometry(convention: str, joints, new: dict[str, float]) -> tuple:
     """The joints with the lengths and limits of `new` (geometry name -> value; the others kept)."""
     joints = list(joints)

@@ -213,20 +213,12 @@ class RobotSpec:
             i = idx // k if idx < k * self.n else int(name.rsplit("_", 1)[1]) - 1 if base in ("qmin", "qmax") else -1
             what = PARAM_RULES[base][0].format(i=f"{i + 1} ({self.joints[i].name})" if i >= 0 else "")
             problem = "is not a finite number" if not math.isfinite(v) else param_problem(base, v)
-            if not problem and base in geometry_params.LENGTH_KINDS and not v * old[name] > 0:
-                problem = (f"must be non-zero with the robot file's sign ({old[name]:.10g}): the closed forms "
-                           f"(the IK's sqrt({geometry_params.symbol_name(name)}^2)) assume it; change the sign or "
-                           f"remove the length in the robot file and derive")
-            if not problem and base in ("qmin", "qmax") and self.joints[i].type == "prismatic":
-                problem = _length(v)
             if problem:
                 raise RobotFileError(f"{context}: {name} = {v:.10g} {problem} ({what})")
         new = dict(zip(names[n_dyn:], p[n_dyn:]))
-        for i, j in enumerate(self.joints):
-            lo, hi = new[f"qmin_{i + 1}"], new[f"qmax_{i + 1}"]
-            if not lo < hi:
-                raise RobotFileError(f"{context}: qmin_{i + 1} = {lo:.10g} must be below qmax_{i + 1} = {hi:.10g} "
-                                     f"(the limits of joint {i + 1} ({j.name}), by {lo - hi:.3g} {j.unit('position')})")
+        problem = geometry_params.problem(self.joints, old, new, _length)
+        if problem:
+            raise RobotFileError(f"{context}: {problem}")
         joints = []
         for i, j in enumerate(self.joints):
             b = dict(zip(LINK_PARAMS, p[i * k:(i + 1) * k]))
