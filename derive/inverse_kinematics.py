@@ -29,6 +29,8 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from scara_sym.errors import DerivationError
+
 from .canonical import reduce_trig
 from .kinematics import Kinematics
 
@@ -167,3 +169,34 @@ def derive_scara_ik(kin: Kinematics) -> ScaraIK | None:
                    psi0=psi0, z0=z0.xreplace(back), tool_down=bool(R0[2, 2] == -1), pose=[x, y, zz, yaw],
                    solutions=(sols[0], sols[1]), cos_elbow=cB.xreplace(back), radius=sp.sqrt(r2).xreplace(back),
                    l1=l1.xreplace(back), l2=l2.xreplace(back), b=(b1.xreplace(back), b2.xreplace(back)))
+
+
+def module_source(ik: ScaraIK | None, index: dict, robot: str) -> str:
+    """ik_geometry(p) of a generated module: the SCARA-family geometry as numbers of the parameter vector
+    p (the lengths in it; `index`: symbol -> its entry of p), and IK_GEOMETRY, its value at PARAMS."""
+    if ik is None:
+        return "\n\n#: not a SCARA-family chain: no closed-form inverse kinematics\nIK_GEOMETRY = None\n"
+
+    def num(e):
+        e = sp.sympify(e)
+        if not e.free_symbols:
+            return repr(float(sp.N(e, 30)))
+        return f"float({sp.pycode(e, fully_qualified_modules=True)})"
+
+    fields = [("order", repr(ik.order)), ("arm", repr(ik.arm)), ("prismatic", repr(ik.prismatic)),
+              ("signs", repr(ik.signs)), ("c0", f"({num(ik.c0[0])}, {num(ik.c0[1])})"),
+              ("l1", num(ik.l1)), ("l2", num(ik.l2)), ("b1", num(ik.b[0])), ("b2", num(ik.b[1])),
+              ("u3", f"({num(ik.u[2][0])}, {num(ik.u[2][1])})"), ("psi0", num(ik.psi0)), ("z0", num(ik.z0)),
+              ("tool_down", repr(ik.tool_down))]
+    used = set().union(*(sp.sympify(e).free_symbols for e in (*ik.c0, ik.l1, ik.l2, *ik.b, *ik.u[2], ik.psi0, ik.z0)))
+    unknown = sorted(s.name for s in used if s not in index)
+    if unknown:
+        raise DerivationError(f"{robot}: the IK geometry depends on {', '.join(unknown)}, no entry of p")
+    reads = "".join(f"    {s.name} = p[{index[s]}]\n" for s in sorted(used, key=lambda s: index[s]))
+    body = "".join(f"        {k!r}: {v},\n" for k, v in fields)
+    return ("\n\ndef ik_geometry(p):\n"
+            '    """SCARA-family geometry behind the closed-form IK, from the lengths in p: joints arm = (r1, r2, r3)\n'
+            "    and prismatic, axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool\n"
+            "    offset u3 from the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (derive/inverse_kinematics.py)\n"
+            '    """\n' + reads + "    return {\n" + body + "    }\n\n\n"
+            "#: ik_geometry at the robot file's parameters\nIK_GEOMETRY = ik_geometry(PARAMS)\n")

@@ -38,7 +38,7 @@ from scara_sym.errors import DerivationError, GeneratedCodeError
 from scara_sym.spec import RobotSpec, read_robot
 from scara_sym.version import VERSION
 
-from . import base_parameters, formulation, quantities
+from . import base_parameters, formulation, inverse_kinematics, quantities
 from .base_parameters import BaseSet, derive_base_parameters
 from .probe import check_derivation
 from .dynamics import Dynamics, derive_dynamics, friction
@@ -358,7 +358,7 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     for s, e in d.dyn.groups.order:
         out.append(f"    {s.name} = {printer.doprint(e)}\n")
     out.append("    return [" + ", ".join(s.name for s in group_syms) + "]\n")
-    out.append(ik_geometry_source(d))
+    out.append(inverse_kinematics.module_source(d.ik, sym.index(), spec.name))
     out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity, sym.index()))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
@@ -425,38 +425,6 @@ def _worker_pool(d: Derivation):
     from concurrent.futures import ProcessPoolExecutor
 
     return ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork"))
-
-
-def ik_geometry_source(d: Derivation) -> str:
-    """ik_geometry(p): the SCARA-family geometry (derive/inverse_kinematics.py) as numbers of the
-    parameter vector p (the lengths in it), and IK_GEOMETRY, its value at the robot file's PARAMS."""
-    if d.ik is None:
-        return "\n\n#: not a SCARA-family chain: no closed-form inverse kinematics\nIK_GEOMETRY = None\n"
-    ik, index = d.ik, d.sym.index()
-
-    def num(e):
-        e = sp.sympify(e)
-        if not e.free_symbols:
-            return repr(float(sp.N(e, 30)))
-        return f"float({sp.pycode(e, fully_qualified_modules=True)})"
-
-    fields = [("order", repr(ik.order)), ("arm", repr(ik.arm)), ("prismatic", repr(ik.prismatic)),
-              ("signs", repr(ik.signs)), ("c0", f"({num(ik.c0[0])}, {num(ik.c0[1])})"),
-              ("l1", num(ik.l1)), ("l2", num(ik.l2)), ("b1", num(ik.b[0])), ("b2", num(ik.b[1])),
-              ("u3", f"({num(ik.u[2][0])}, {num(ik.u[2][1])})"), ("psi0", num(ik.psi0)), ("z0", num(ik.z0)),
-              ("tool_down", repr(ik.tool_down))]
-    used = set().union(*(sp.sympify(e).free_symbols for e in (*ik.c0, ik.l1, ik.l2, *ik.b, *ik.u[2], ik.psi0, ik.z0)))
-    unknown = sorted(s.name for s in used if s not in index)
-    if unknown:
-        raise DerivationError(f"{d.spec.name}: the IK geometry depends on {', '.join(unknown)}, no entry of p")
-    reads = "".join(f"    {s.name} = p[{index[s]}]\n" for s in sorted(used, key=lambda s: index[s]))
-    body = "".join(f"        {k!r}: {v},\n" for k, v in fields)
-    return ("\n\ndef ik_geometry(p):\n"
-            '    """SCARA-family geometry behind the closed-form IK, from the lengths in p: joints arm = (r1, r2, r3)\n'
-            "    and prismatic, axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool\n"
-            "    offset u3 from the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (derive/inverse_kinematics.py)\n"
-            '    """\n' + reads + "    return {\n" + body + "    }\n\n\n"
-            "#: ik_geometry at the robot file's parameters\nIK_GEOMETRY = ik_geometry(PARAMS)\n")
 
 
 def _import_file(path: Path, name: str):

@@ -170,8 +170,7 @@ class RobotSpec:
         return tuple(j.unit(kind) for j in self.joints)
 
     def params(self) -> tuple[float, ...]:
-        """The parameter vector p: each joint's LINK_PARAMS block, gravity, then the geometry
-        (scara_sym.geometry_params: the non-zero lengths, then each joint's qmin, qmax)."""
+        """The parameter vector p: each joint's LINK_PARAMS block, gravity, the geometry (geometry_params)."""
         out: list[float] = []
         for j in self.joints:
             out.extend(j.params())
@@ -180,8 +179,7 @@ class RobotSpec:
         return tuple(out)
 
     def param_names(self) -> tuple[str, ...]:
-        """Names of p: m_1 ... Tc_neg_n, gx, gy, gz, the lengths (a_1, d_1, ...; x_1, ... of general
-        frames), qmin_1, qmax_1, ... (docs/conventions.md, The parameter vector)."""
+        """Names of p: m_1 ... Tc_neg_n, gx, gy, gz, the lengths (a_1, d_1, ...), qmin_1, qmax_1, ..."""
         return self.dynamic_param_names() + tuple(geometry_params.names(self.convention, self.joints))
 
     def dynamic_param_names(self) -> tuple[str, ...]:
@@ -204,9 +202,8 @@ class RobotSpec:
         if len(p) == n_dyn:
             p = p + list(self.params()[n_dyn:])
         if len(p) != len(names):
-            raise RobotFileError(f"{context}: a parameter vector of {len(names)} numbers "
-                                 f"({k} per joint for {self.n} joints, then {', '.join(GLOBAL_PARAMS)}, then "
-                                 f"{len(names) - n_dyn} of the geometry) is expected, got {len(p)}")
+            raise RobotFileError(f"{context}: a parameter vector of {len(names)} numbers ({k} per joint for {self.n} "
+                                 f"joints, gx, gy, gz, {len(names) - n_dyn} of the geometry) is expected, got {len(p)}")
         old = dict(zip(names, self.params()))
         for idx, (name, v) in enumerate(zip(names, p)):
             base = LINK_PARAMS[idx % k] if idx < k * self.n else geometry_params.kind(name) if idx >= n_dyn else name
@@ -216,8 +213,7 @@ class RobotSpec:
             if problem:
                 raise RobotFileError(f"{context}: {name} = {v:.10g} {problem} ({what})")
         new = dict(zip(names[n_dyn:], p[n_dyn:]))
-        problem = geometry_params.problem(self.joints, old, new, _length)
-        if problem:
+        if problem := geometry_params.problem(self.joints, old, new, _length):
             raise RobotFileError(f"{context}: {problem}")
         joints = []
         for i, j in enumerate(self.joints):
@@ -331,14 +327,11 @@ PARAM_RULES: dict[str, tuple[str, Rule]] = {
     "gx": ("gravity x", _gravity),
     "gy": ("gravity y", _gravity),
     "gz": ("gravity z", _gravity),
-    # the geometry (scara_sym.geometry_params); with_params adds: a length keeps its non-zero sign, a
-    # prismatic joint's limits are lengths, qmin < qmax
+    # the geometry (geometry_params.problem adds: a length keeps its sign, qmin < qmax, prismatic limits)
     **{x: (f"length {x} of the {'D-H table' if x in 'ad' else 'joint frames'}{{i}}", _length) for x in "adxyz"},
-    "qmin": ("lower limit of joint {i}", _angle),
-    "qmax": ("upper limit of joint {i}", _angle),
+    "qmin": ("lower limit of joint {i}", _angle), "qmax": ("upper limit of joint {i}", _angle),
 }
-assert set(PARAM_RULES) == (set(LINK_PARAMS) | set(GLOBAL_PARAMS) | set(geometry_params.LENGTH_KINDS)
-                            | set(geometry_params.LIMIT_KINDS))
+assert set(PARAM_RULES) == {*LINK_PARAMS, *GLOBAL_PARAMS, *geometry_params.LENGTH_KINDS, *geometry_params.LIMIT_KINDS}
 
 
 def param_problem(name: str, value: float) -> str | None:
