@@ -218,3 +218,29 @@ def test_the_generated_c_takes_the_geometry_in_p(robots, tmp_path):
         state = _inputs(variant, rng)
         args = [state[a.name] for a in quantities.quantity(name).inputs]
         _close(np.array(f(*args, variant.params)), np.array(variant.functions[name](*args)), f"C {name}_p")
+
+
+def test_a_study_refuses_what_would_not_follow_the_lengths(tmp_path):
+    from scara_sym.study import StudyFileError, parse_study
+
+    text = """
+[study]
+name = "arms"
+robot = "scara_tutorial"
+
+[[variable]]
+name = "a_1"
+values = [0.22, 0.28]
+
+[[task]]
+name = "area"
+type = "workspace"
+shape = "annulus"
+r = [0.1, 0.4]
+phi = [-1.0, 1.0]
+z = 0.45
+spacing = 0.05
+"""
+    with pytest.raises(StudyFileError, match=r"task\[0\] \(area\).*coverage is computed once on the robot file's "
+                                             r"geometry, and the study varies a_1"):
+        parse_study(text, source=str(tmp_path / "arms.toml"))
