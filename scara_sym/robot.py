@@ -169,9 +169,11 @@ class Robot:
     # -- variants ---------------------------------------------------------------------------------
     def with_params(self, params=None, label: str = "custom parameters", **changes: float) -> "Robot":
         """The same robot with another parameter vector, or with named entries changed
-        (e.g. `m_4=0.8`); no new derivation. The values must obey the robot file's rules (mass > 0,
-        inertia physical, G != 0, Jm, B >= 0, Tc signs, magnitudes: RobotSpec.with_params), else
-        RobotFileError naming the parameter; a bad shape or name raises InputError."""
+        (e.g. `m_4=0.8`, or the geometry: `a_2=0.3`, `qmax_3=0.25`); no new derivation. The values must
+        obey the robot file's rules (mass > 0, inertia physical, G != 0, Jm, B >= 0, Tc signs, a length
+        non-zero with the file's sign, qmin < qmax, magnitudes: RobotSpec.with_params), else
+        RobotFileError naming the parameter; a bad shape or name, or a length that is zero in the robot
+        file (structure), raises InputError."""
         import difflib
 
         size = len(self.param_names)
