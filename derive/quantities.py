@@ -151,7 +151,7 @@ _POSE = ("homogeneous pose, T[3] = T[7] = T[11] = 0, T[15] = 1: rotation columns
          "position x, y, z T[12], T[13], T[14]")
 
 #: the parameter vector, last input of every parametric variant (RobotSpec.param_names() order)
-PARAMETER = Arg("p", ("p",), "the parameter vector, in PARAM_NAMES order (15 per link, then gravity)")
+PARAMETER = Arg("p", ("p",), "the parameter vector, in PARAM_NAMES order (15 per link, gravity, then the lengths and limits)")
 
 QUANTITIES: tuple[Quantity, ...] = (
     Quantity("fk", "Tool pose", "Tool pose in the world frame",
