@@ -149,11 +149,8 @@ def test_refusals_name_the_parameter(robots):
         base.with_params(qmax_3=5000.0)
 
 
-def test_a_study_varies_the_lengths(tmp_path):
-    from scara_sym.study import parse_study, run
-    from scara_sym.study.evaluate import design_spec
-
-    text = """
+#: a study of the SCARA's upper-arm length (the tests add variables and tasks)
+ARMS = """
 [study]
 name = "arms"
 robot = "scara_tutorial"
@@ -162,7 +159,14 @@ chunk = 2
 [[variable]]
 name = "a_1"
 values = [0.22, 0.28]
+"""
 
+
+def test_a_study_varies_the_lengths(tmp_path):
+    from scara_sym.study import parse_study, run
+    from scara_sym.study.evaluate import design_spec
+
+    text = ARMS + """
 [[variable]]
 name = "a_2"
 values = [0.18, 0.24]
@@ -223,15 +227,7 @@ def test_the_generated_c_takes_the_geometry_in_p(robots, tmp_path):
 def test_a_study_refuses_what_would_not_follow_the_lengths(tmp_path):
     from scara_sym.study import StudyFileError, parse_study
 
-    text = """
-[study]
-name = "arms"
-robot = "scara_tutorial"
-
-[[variable]]
-name = "a_1"
-values = [0.22, 0.28]
-
+    text = ARMS + """
 [[task]]
 name = "area"
 type = "workspace"
