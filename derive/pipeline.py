@@ -38,7 +38,7 @@ from scara_sym.errors import DerivationError, GeneratedCodeError
 from scara_sym.spec import RobotSpec, read_robot
 from scara_sym.version import VERSION
 
-from . import base_parameters, formulation, quantities
+from . import base_parameters, formulation, inverse_kinematics, quantities
 from .base_parameters import BaseSet, derive_base_parameters
 from .probe import check_derivation
 from .dynamics import Dynamics, derive_dynamics, friction
@@ -411,12 +411,12 @@ def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str
     inputs = [a.name for a in quantities.quantity(name).inputs]
     b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          {s: i for i, s in enumerate(sym.params)}, {})
+                          sym.index(), {})
 
 
 def _builder_text(sym, dyn, b: Builder) -> str:
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          {s: i for i, s in enumerate(sym.params)},
+                          sym.index(),
                           {s: i for i, (s, _) in enumerate(dyn.groups.order)})
 
 
@@ -464,7 +464,7 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     sources = sources or {}
     names = {s: s.name for s in sym.params}
     printer = CasadiPrinter(names)
-    param_index = {s: i for i, s in enumerate(sym.params)}
+    param_index = sym.index()
     group_syms = [s for s, _ in d.dyn.groups.order]
     group_index = {s: i for i, s in enumerate(group_syms)}
     out = [header_text(VERSION, spec.source, spec.text_sha256, command)]
@@ -477,10 +477,8 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     out.append("PARAM_NAMES = (\n" + "".join(f"    {nm!r},\n" for nm in spec.param_names()) + ")\n")
     out.append("#: the robot file's parameter vector, in PARAM_NAMES order\nPARAMS = (\n"
                + "".join(f"    {float(v)!r},  # {nm}\n" for nm, v in zip(spec.param_names(), spec.params())) + ")\n\n")
-    out.append("# lengths of the D-H table (m), kept as names in the closed forms\n")
-    for s in sorted(sym.consts, key=lambda s: s.name):
-        out.append(f"{s.name} = {float(sym.consts[s])!r}\n")
-    out.append("\n\ndef groups(p):\n    \"\"\"Parameter groups k (each a polynomial in p) the closed forms are written in.\"\"\"\n")
+    out.append("# the lengths (a1 is p's a_1, ...) stay names in the closed forms, read from p by each builder\n")
+    out.append("\ndef groups(p):\n    \"\"\"Parameter groups k (each a polynomial in p) the closed forms are written in.\"\"\"\n")
     used = set()
     for _, e in d.dyn.groups.order:
         used |= e.free_symbols
@@ -489,8 +487,8 @@ def module_source(d: Derivation, command: str, sources: dict | None = None) -> s
     for s, e in d.dyn.groups.order:
         out.append(f"    {s.name} = {printer.doprint(e)}\n")
     out.append("    return [" + ", ".join(s.name for s in group_syms) + "]\n")
-    out.append(ik_geometry_source(d))
-    out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity))
+    out.append(inverse_kinematics.module_source(d.ik, sym.index(), spec.name))
+    out.append(base_parameters.module_source(d.base, sym.consts, sym.gravity, spec.gravity, sym.index()))
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     for b in d.builders:
         text = sources[b.name] if b.name in sources else builder_source(b, printer, unpack, param_index, group_index)
@@ -513,7 +511,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
         b = next(b for b in d.builders if b.name == name)
     unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
     return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
-                          {s: i for i, s in enumerate(sym.params)},
+                          sym.index(),
                           {s: i for i, (s, _) in enumerate(d.dyn.groups.order)})
 
 
@@ -563,27 +561,6 @@ def _worker_pool(n: int, workers: int = 2):
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("fork"))
     _POOLS.append(pool)  # derive() shuts down what its stages leave open
     return pool
-
-
-def ik_geometry_source(d: Derivation) -> str:
-    """IK_GEOMETRY: the numbers of the SCARA-family geometry (see derive/inverse_kinematics.py)."""
-    if d.ik is None:
-        return "\n\n#: not a SCARA-family chain: no closed-form inverse kinematics\nIK_GEOMETRY = None\n"
-    ik, vals = d.ik, {s: v for s, v in d.sym.consts.items()}
-
-    def num(e):
-        return repr(float(sp.N(sp.sympify(e).xreplace(vals), 30)))
-
-    fields = [("order", repr(ik.order)), ("arm", repr(ik.arm)), ("prismatic", repr(ik.prismatic)),
-              ("signs", repr(ik.signs)), ("c0", f"({num(ik.c0[0])}, {num(ik.c0[1])})"),
-              ("l1", num(ik.l1)), ("l2", num(ik.l2)), ("b1", num(ik.b[0])), ("b2", num(ik.b[1])),
-              ("u3", f"({num(ik.u[2][0])}, {num(ik.u[2][1])})"), ("psi0", num(ik.psi0)), ("z0", num(ik.z0)),
-              ("tool_down", repr(ik.tool_down))]
-    body = "".join(f"    {k!r}: {v},\n" for k, v in fields)
-    return ("\n\n#: SCARA-family geometry behind the closed-form IK: joints arm = (r1, r2, r3) and prismatic,\n"
-            "#: axis signs (r1, r2, r3, P), first axis c0, link lengths l1, l2 and angles b1, b2, tool offset u3 from\n"
-            "#: the yaw axis, yaw offset psi0, tool height z0 at q_P = 0 (see derive/inverse_kinematics.py)\n"
-            "IK_GEOMETRY = {\n" + body + "}\n")
 
 
 def _import_file(path: Path, name: str):
