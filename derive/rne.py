@@ -298,55 +298,53 @@ def _bilinear(rec, kin: Kinematics, form: str, path: dict, col: int) -> list:
     sym, n = kin.sym, kin.sym.n
     zero = [sp.Integer(0)] * 3
 
-    def sym2(x_u, y_v, x_v, y_u):  # (x(u) x y(v) + x(v) x y(u)) / 2
-        return [(s + t) / 2 for s, t in zip(_cross(x_u, y_v), _cross(x_v, y_u))]
-
+    # the v side is carried halved (h = omega(v) / 2, its unit rate 1/2): every (x(u) y(v) + x(v) y(u)) / 2
+    # is then x(u) y(h) + h-side x times y(u), without the halves
     def dot(x, y):
         return sp.Add(*[s * t for s, t in zip(x, y)])
 
-    def sym_ww(x, wu, wv):  # (wu x (wv x x) + wv x (wu x x)) / 2 = (wv (wu.x) + wu (wv.x)) / 2 - x (wu.wv)
-        pu, pv, uv = rec.let(dot(wu, x)), rec.let(dot(wv, x)), rec.let(dot(wu, wv))
-        return [(v * pu + u * pv) / 2 - c * uv for u, v, c in zip(wu, wv, x)]
+    def sym_ww(x, wu, h):  # (wu x (wv x x) + wv x (wu x x)) / 2 = h (wu.x) + wu (h.x) - 2 x (wu.h)
+        pu, ph, uh = rec.let(dot(wu, x)), rec.let(dot(h, x)), rec.let(dot(wu, h))
+        return [v * pu + u * ph - 2 * c * uh for u, v, c in zip(wu, h, x)]
 
-    wv, wd, a = zero, zero, zero
+    half = sp.Rational(1, 2)
+    h, wd, a = zero, zero, zero
     own = [(zero, zero)] * n
     for i in range(col, n):
         for idx, (kind, val) in enumerate(kin.steps[i]):
             j = _joint_of(sym, val)
             wu_before, wu = path[i, idx]
+            if j is not None:
+                sign = sp.diff(val, sym.q[j])
+                rate_u = _along(kind, sign * sym.qd[j])
+                rate_h = _along(kind, sign * (half if j == col else 0))
             if kind[0] == "R":
                 R = _rotation(kind, val)
-                wv, wd, a = rec.vec(_apply_t(R, wv)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
-                if j is not None:
-                    sign = sp.diff(val, sym.q[j])
-                    rate_u = _along(kind, sign * sym.qd[j])
-                    rate_v = _along(kind, sign * (1 if j == col else 0))
-                    wd = rec.vec(_add(wd, sym2(wu_before, rate_v, wv, rate_u)))
-                    wv = rec.vec(_add(wv, rate_v))
+                h, wd, a = rec.vec(_apply_t(R, h)), rec.vec(_apply_t(R, wd)), rec.vec(_apply_t(R, a))
+                if j is not None:  # omega' += (wu x rate_v + wv x rate_u) / 2
+                    wd = rec.vec(_add(wd, _cross(wu_before, rate_h), _cross(h, rate_u)))
+                    h = rec.vec(_add(h, rate_h))
             else:
                 p = _offset(kind, val)
-                a = rec.vec(_add(a, _cross(wd, p), sym_ww(p, wu, wv)))
-                if j is not None:
-                    sign = sp.diff(val, sym.q[j])
-                    rate_u = _along(kind, sign * sym.qd[j])
-                    rate_v = _along(kind, sign * (1 if j == col else 0))
-                    a = rec.vec(_add(a, [2 * x for x in sym2(wu, rate_v, wv, rate_u)]))
+                a = rec.vec(_add(a, _cross(wd, p), sym_ww(p, wu, h)))
+                if j is not None:  # a += wu x rate_v + wv x rate_u
+                    a = rec.vec(_add(a, [2 * x for x in _add(_cross(wu, rate_h), _cross(h, rate_u))]))
         wu = path[i, len(kin.steps[i]) - 1][1]
         m = sym.link(i, "m")
         r = [sym.link(i, k) for k in ("rx", "ry", "rz")]
         if form == "com":  # a_c = a + w' x r + w x (w x r), f = m a_c, n = I_c w' + w x I_c w + r x f
             Ic = _inertia(sym, i)
-            ac = rec.vec(_add(a, _cross(wd, r), sym_ww(r, wu, wv)))
+            ac = rec.vec(_add(a, _cross(wd, r), sym_ww(r, wu, h)))
             f = rec.vec([m * x for x in ac])
-            nn = rec.vec(_add(_apply(Ic, wd), sym2(wu, rec.vec(_apply(Ic, wv)), wv, rec.vec(_apply(Ic, wu))),
+            nn = rec.vec(_add(_apply(Ic, wd), _cross(wu, rec.vec(_apply(Ic, h))), _cross(h, rec.vec(_apply(Ic, wu))),
                               _cross(r, f)))
-        else:  # f = m a + w' x h + w x (w x h), n = I_o w' + w x (I_o w) + h x a
-            h = rec.vec([m * x for x in r])
+        else:  # f = m a + w' x h + w x (w x h), n = I_o w' + w x (I_o w) + h x a (h here: the first moment)
+            mr = rec.vec([m * x for x in r])
             rr = sp.Matrix(r)
             Io = _inertia(sym, i) + m * ((rr.T * rr)[0, 0] * sp.eye(3) - rr * rr.T)
             Io = sp.Matrix(3, 3, lambda u, v: rec.let(Io[min(u, v), max(u, v)]))
-            f = rec.vec(_add([m * x for x in a], _cross(wd, h), sym_ww(h, wu, wv)))
-            nn = rec.vec(_add(_apply(Io, wd), sym2(wu, rec.vec(_apply(Io, wv)), wv, rec.vec(_apply(Io, wu))),
-                              _cross(h, a)))
+            f = rec.vec(_add([m * x for x in a], _cross(wd, mr), sym_ww(mr, wu, h)))
+            nn = rec.vec(_add(_apply(Io, wd), _cross(wu, rec.vec(_apply(Io, h))), _cross(h, rec.vec(_apply(Io, wu))),
+                              _cross(mr, a)))
         own[i] = (f, nn)
     return [t if t is not None else sp.Integer(0) for t in _backward(rec, kin, own)]
