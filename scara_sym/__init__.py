@@ -20,7 +20,8 @@ from .version import VERSION as __version__
 #: the modules users reach as attributes of the package (`scara_sym.trajectory.quintic(...)`), imported
 #: lazily on first access so that `import scara_sym` stays fast
 SUBMODULES = ("animation", "cartesian", "control", "derive", "display", "generated", "identify", "ik", "numeric_ik",
-              "optimize", "plots", "simulate", "sizing", "study", "trajectory", "transforms", "urdf", "workspace")
+              "optimize", "plots", "simulate", "sizing", "study", "sweep", "trajectory", "transforms", "urdf",
+              "workspace")
 
 __all__ = ["load", "Robot", "default_robot_file", "shipped_robots", "ScaraSymError", "RobotFileError",
            "DerivationError", "GeneratedCodeError", "InputError", "LimitError", "UnreachableError", "RobotFileWarning",

@@ -19,8 +19,10 @@
     scara-sym identify ROBOT.toml DATA.csv -o IDENTIFIED.toml [--validate OTHER.csv] [--report DIR]
                                         identify the dynamic parameters from a log (scara_sym.identify)
     scara-sym bench-identify [ARGS...]  the regressor against Pinocchio's, and a whole identification
-    scara-sym study STUDY.toml -o DIR   a design study (scara_sym.study); --workers N, --scheduler ADDR, --resume
-    scara-sym bench-study [ARGS...]     designs per second of a study, serially and on Dask (scara_sym.study.bench)
+    scara-sym sweep STUDY.toml -o DIR   a design study (scara_sym.sweep); --workers N, --scheduler ADDR, --resume
+                                        (`scara-sym study` is the same command)
+    scara-sym bench-sweep [ARGS...]     designs per second of a sweep, serially and on Dask (scara_sym.study.bench;
+                                        `scara-sym bench-study` is the same)
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
 "scara-sym: error: <message>" on stderr with exit status 2, without a traceback.
@@ -231,7 +233,8 @@ def cmd_study(args) -> int:
 
 #: commands whose arguments all go to another module's main(argv)
 PASS_THROUGH = {"bench": "bench", "bench-sim": "bench_sim", "bench-opt": "bench_opt", "notebooks": "notebooks",
-                "bench-topp": "bench.topp", "bench-identify": "bench.identify", "bench-study": "study.bench"}
+                "bench-topp": "bench.topp", "bench-identify": "bench.identify", "bench-sweep": "study.bench",
+                "bench-study": "study.bench"}
 
 
 def cmd_pass_through(command: str, argv: list[str]) -> int:
@@ -325,7 +328,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.add_parser("bench-identify", add_help=False, help="time the regressor against Pinocchio's and a whole "
                                                           "identification (`scara-sym bench-identify --help`)")
 
-    p = sub.add_parser("study", help="run a design study (motors, gears, parameters, payloads) and its Pareto fronts",
+    p = sub.add_parser("sweep", aliases=["study"], help="run a design study (motors, gears, parameters, payloads) and its Pareto fronts",
                        description="Evaluate every design of a study file (docs/study.md) in chunks, serially or on "
                                    "Dask distributed (the 'study' extra), writing each finished chunk to RESULTS_DIR; "
                                    "an interrupted study continues with --resume. Prints the feasible designs and each "
@@ -373,8 +376,9 @@ def build_parser() -> argparse.ArgumentParser:
                                                      "100, 200 (`scara-sym bench-opt --help`)")
     sub.add_parser("bench-topp", add_help=False, help="minimum time along a fixed path against TOPP-RA (toppra): "
                                                       "durations and solve times (`scara-sym bench-topp --help`)")
-    sub.add_parser("bench-study", add_help=False, help="designs per second of a study, serially and on 1 and 2 local "
-                                                       "Dask workers (`scara-sym bench-study --help`)")
+    sub.add_parser("bench-sweep", aliases=["bench-study"], add_help=False,
+                   help="designs per second of a sweep, serially and on 1 and 2 local Dask workers, and a cycle "
+                        "design's cost (`scara-sym bench-sweep --help`)")
     sub.add_parser("bench-sim", add_help=False, help="time 5 s of closed-loop PD at 1 ms against a Pinocchio loop "
                                                      "(`scara-sym bench-sim --help` for its options)")
     return parser

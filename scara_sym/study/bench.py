@@ -1,6 +1,6 @@
-"""`scara-sym bench-study`: what a design costs and how a study scales, measured in one run.
+"""`scara-sym bench-sweep` (alias `bench-study`): what a design costs and how a study scales, measured in one run.
 
-    scara-sym bench-study [--designs N] [--chunk C] [--workers 1 2] [--cycles K] [--json PATH] [--no-dask]
+    scara-sym bench-sweep [--designs N] [--chunk C] [--workers 1 2] [--cycles K] [--json PATH] [--no-dask]
 
 A sizing study of N designs (the tutorial's SCARA, motors and gears on q1 and q2, payloads and
 a sampled mass of link 2, one joint motion and one work area: about 5 ms of work per design) is run
@@ -204,7 +204,7 @@ def bench_study(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
 
 
 def main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="scara-sym bench-study", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(prog="scara-sym bench-sweep", description=__doc__.split("\n\n")[0])
     p.add_argument("--designs", type=int, default=2000, help="designs of the sizing study (default 2000)")
     p.add_argument("--chunk", type=int, default=50, help="designs per chunk (default 50)")
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="LocalCluster sizes (default 1 2)")

@@ -1,4 +1,4 @@
-"""`scara-sym study STUDY.toml -o RESULTS_DIR [--workers N | --scheduler ADDR] [--resume]`: run the
+"""`scara-sym sweep STUDY.toml (alias `scara-sym study`) -o RESULTS_DIR [--workers N | --scheduler ADDR] [--resume]`: run the
 study, then print what came out (designs, feasible ones, why the others failed, each Pareto
 front) and write each front as CSV and PNG beside the table."""
 from __future__ import annotations
@@ -69,7 +69,7 @@ def write_best(study, index: int, column: str, folder: Path) -> Path:
     spec, rated = design_spec(study, index)
     name = f"{study.robot_spec.name}_{study.name}_{index}"
     note = (f"design {index} of the study {study.name!r} ({study.source}), the best {column} on its Pareto front; "
-            f"written by `scara-sym study`.\nDerive it with: scara-sym derive {name}.toml")
+            f"written by `scara-sym sweep`.\nDerive it with: scara-sym derive {name}.toml")
     if any(math.isfinite(r) for r in rated):
         note += "\nrated torques [N m] per joint (the robot file has no field for them): " + ", ".join(
             f"{r:g}" for r in rated)
