@@ -187,6 +187,45 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
     if path not in ("free", "fixed"):
         raise InputError(f"{fname}: path must be 'free' (the optimiser chooses it) or 'fixed' (lines with blended "
                          f"corners, timed along it), got {path!r}")
+    idf = robot.functions["inverse_dynamics"]
+    place, d, pts, qp, lim, N = cycle_points(robot, place, yaw, up, across, direction, overshoot, N, limits, q_ref,
+                                             method, substeps, coulomb_eps, idf, fname)
+    if path == "fixed":
+        from .path_timing_cycle import fixed_path_halves
+
+        halves = fixed_path_halves(robot, pts, qp, lim, blend, grid, verbose, resim_tol, float(yaw))
+        legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
+        return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0],
+                                 back=halves[1], leg_times=legs, points=pts, q_points=qp, place=place,
+                                 direction=tuple(d), up=float(up), across=float(across), yaw=float(yaw),
+                                 path="fixed", blend=float(blend))
+    plans = cycle_phases(robot, pts, qp, lim, N, up, overshoot, idf, fname)
+    h_min = min(ph.T_guess / ph.N for _, _, phases in plans for ph in phases)
+    widths = coulomb_widths(robot, coulomb_eps, h_min, list(qp.values()))
+    fd, idf = model_functions(robot, widths)
+    substeps = substeps or (1 if widths is None else 4)
+    halves = []
+    for src, dst, phases in plans:
+        what = f"{fname} ({src} -> {dst})"
+        if verbose:
+            print(f"{what}: minimum time over the up, across and down legs, N = {N}", flush=True)
+        problem = Problem(robot, lim, phases, "time", method, fd, idf, None, regularization, [], substeps)
+        r = solve(problem, verbose, max_iter, tol, ipopt_options)
+        res = finish(problem, r, resim_tol, [], None, sum(N))
+        res.coulomb_eps = widths
+        if not res.success and raise_on_failure:
+            raise failure(problem, max_iter, res, what)
+        halves.append(res)
+    legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
+    return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0], back=halves[1],
+                             leg_times=legs, points=pts, q_points=qp, place=place, direction=tuple(d), up=float(up),
+                             across=float(across), yaw=float(yaw), overshoot=float(overshoot))
+
+
+def cycle_points(robot, place, yaw, up, across, direction, overshoot, N, limits, q_ref, method, substeps, coulomb_eps,
+                 idf, fname):
+    """The cycle's arguments checked, its points and their joint vectors: (place, direction, points,
+    q_points, Limits, N); idf (q, qd, qdd) -> tau checks the rest at A and B (pick_and_place_cycle)."""
     n = robot.n
     try:
         place = tuple(float(v) for v in place)
@@ -205,7 +244,6 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
     if len(N) != 3 or min(N) < 2:
         raise InputError(f"{fname}: N must be the intervals of the (up, across, down) legs, each >= 2, got {N!r}")
     check_args("time", method, N[1], substeps, coulomb_eps, fname)
-    idf = robot.functions["inverse_dynamics"]
     if not robot.has_closed_form_ik:
         raise InputError(f"{fname}: {robot.name} has no closed-form IK (not a SCARA-family chain)")
     lim = Limits.of(robot, limits, fname)
@@ -243,15 +281,13 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
         qp[name] = ok[0] if r_ is None else min(ok, key=lambda s: float(np.linalg.norm(s - r_)))
     for name in ("A", "B"):
         check_rest(robot, lim, qp[name], labels[name], idf, fname)
-    if path == "fixed":
-        from .path_timing_cycle import fixed_path_halves
+    return place, d, pts, qp, lim, N
 
-        halves = fixed_path_halves(robot, pts, qp, lim, blend, grid, verbose, resim_tol, float(yaw))
-        legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
-        return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0],
-                                 back=halves[1], leg_times=legs, points=pts, q_points=qp, place=place,
-                                 direction=tuple(d), up=float(up), across=float(across), yaw=float(yaw),
-                                 path="fixed", blend=float(blend))
+
+def cycle_phases(robot, pts, qp, lim, N, up, overshoot, idf, fname):
+    """The two halves' phases: [(src, dst, [Phase up, across, down]), ...] (pick_and_place_cycle)."""
+    n = robot.n
+    z = pts["A"][2]
     moving = np.zeros(n, dtype=bool)
     for a, b in (("A", "A_top"), ("A_top", "B_top"), ("B_top", "B")):
         moving |= qp[a] != qp[b]
@@ -280,23 +316,4 @@ def pick_and_place_cycle(robot, place=TUTORIAL_PLACE, yaw: float = 0.0, up: floa
                                        "all"))
             phases.append(ph)
         plans.append((src, dst, phases))
-    h_min = min(ph.T_guess / ph.N for _, _, phases in plans for ph in phases)
-    widths = coulomb_widths(robot, coulomb_eps, h_min, list(qp.values()))
-    fd, idf = model_functions(robot, widths)
-    substeps = substeps or (1 if widths is None else 4)
-    halves = []
-    for src, dst, phases in plans:
-        what = f"{fname} ({src} -> {dst})"
-        if verbose:
-            print(f"{what}: minimum time over the up, across and down legs, N = {N}", flush=True)
-        problem = Problem(robot, lim, phases, "time", method, fd, idf, None, regularization, [], substeps)
-        r = solve(problem, verbose, max_iter, tol, ipopt_options)
-        res = finish(problem, r, resim_tol, [], None, sum(N))
-        res.coulomb_eps = widths
-        if not res.success and raise_on_failure:
-            raise failure(problem, max_iter, res, what)
-        halves.append(res)
-    legs = np.array([p[2] - p[1] for h in halves for p in h.phases])
-    return PickAndPlaceCycle(cycle_time=float(sum(h.duration for h in halves)), outbound=halves[0], back=halves[1],
-                             leg_times=legs, points=pts, q_points=qp, place=place, direction=tuple(d), up=float(up),
-                             across=float(across), yaw=float(yaw), overshoot=float(overshoot))
+    return plans

@@ -189,7 +189,9 @@ class Problem:
     the objective's name (objectives.REGISTRY) and the transcription `method`, the model
     Functions fd (q, qd, tau) -> qdd and idf (q, qd, qdd) -> tau (smooth Coulomb friction or
     not), the effort weights (None: 1 / tau_scale^2), the regularization weight, the keep-out
-    zones and the RK4 substeps per interval."""
+    zones and the RK4 substeps per interval. p: None, or a CasADi MX symbol left a parameter of the
+    NLP (a problem built once and solved for many robots: cycle_problem): its entries but the last
+    n are what fd and idf take as their last input, its last n the normalised effort's weights."""
 
     robot: object
     limits: Limits
@@ -202,6 +204,7 @@ class Problem:
     regularization: float
     keep_out: list
     substeps: int
+    p: object = None
 
 
 def check_args(objective, method, N, substeps, coulomb_eps, fname):

@@ -24,7 +24,7 @@ class Builder:
     """Scaled decision variables and constraints of one NLP, each row tagged for the diagnosis."""
 
     def __init__(self, elastic: bool = False):
-        self.w, self.lbw, self.ubw, self.w0 = [], [], [], []
+        self.w, self.lbw, self.ubw, self.w0, self.wscale = [], [], [], [], []
         self.g, self.lbg, self.ubg, self.gscale, self.gtag = [], [], [], [], []
         self.size = 0
         self.elastic = elastic
@@ -36,6 +36,7 @@ class Builder:
         s = ca.MX.sym(name, m)
         self.w.append(s)
         self.lbw.append(lb / scale), self.ubw.append(ub / scale), self.w0.append(x0 / scale)
+        self.wscale.append(np.broadcast_to(scale, (m,)).copy())
         self.size += m
         return s * ca.DM(scale)
 
@@ -73,14 +74,16 @@ class Builder:
             self.con(expr[dn] + s[dn], lo[dn], np.inf, [(family, int(index[i]), int(knot[i])) for i in dn], scale[dn])
 
 
-def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 3):
+def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 3, p_value=None):
     """The NLP of the problem's phases, MX graph of mapped SX Functions: (builder, W, f, unpack Function).
 
     Unknowns: the phase durations (where free), q and qd at the K + 1 knots, and the held torques
     at the K intervals ("shooting") or the accelerations at the knots ("collocation"), each
     scaled (q by half its range, qd by its speed limit, tau by its torque limit). The cost is the
     objective's (objectives.REGISTRY); elastic: every limit relaxed by a slack whose normalised
-    sum is the cost (the diagnosis)."""
+    sum is the cost (the diagnosis). With problem.p, fd and idf take its first entries as their
+    last input and its last n entries are the weights of the normalised effort (1 / tau_scale^2,
+    else fixed here); p_value is its value for the warm start and the scales."""
     robot, lim, phases, method, fd, idf = (problem.robot, problem.limits, problem.phases, problem.method, problem.fd,
                                            problem.idf)
     weights, keep_out, substeps = problem.weights, problem.keep_out, problem.substeps
@@ -98,7 +101,12 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
         Qw.append(q[sl]), Qdw.append(qd[sl]), Qddw.append(qdd[sl])
         phase_of += [pi] * p.N
     Qw, Qdw, Qddw = (np.concatenate(x) for x in (Qw, Qdw, Qddw))
-    TAUw = evaluate(idf, Qw, Qdw, Qddw)
+    P = Wn_p = None
+    if problem.p is not None:  # the model's constants, then the n weights of the normalised effort
+        m = problem.p.shape[0] - n
+        P, Wn_p = problem.p[:m], problem.p[m:]
+    pw = [] if P is None else [np.tile(np.asarray(p_value, dtype=float)[:m], (len(Qw), 1))]
+    TAUw = evaluate(idf, Qw, Qdw, Qddw, *pw)
     Lt, Lv, Lp = lim.torque, lim.speed, lim.position
     tau_scale = np.where(np.isfinite(Lt), Lt, np.maximum(np.abs(TAUw).max(axis=0), 1e-3))
     q_scale = np.maximum(np.where(np.isfinite(Lp).all(axis=1), (Lp[:, 1] - Lp[:, 0]) / 2, 1.0), 1e-3)
@@ -155,8 +163,12 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
         if elastic:
             b.limited(ca.vec(U), np.tile(-Lt, K), np.tile(Lt, K), "torque", np.tile(np.arange(n), K),
                       np.repeat(np.arange(K), n), np.tile(tau_scale, K))
-        step = plant.step_function(fd, n, "rk4", substeps).map(K)
-        b.con(ca.vec(X[:, 1:] - step(X[:, :K], U, H)), 0.0, 0.0, dyn_tags, dyn_scale)
+        if P is None:
+            step = plant.step_function(fd, n, "rk4", substeps).map(K)
+            b.con(ca.vec(X[:, 1:] - step(X[:, :K], U, H)), 0.0, 0.0, dyn_tags, dyn_scale)
+        else:
+            step = _parametric_step(fd, n, substeps, P.shape[0]).map(K)
+            b.con(ca.vec(X[:, 1:] - step(X[:, :K], U, H, ca.repmat(P, 1, K))), 0.0, 0.0, dyn_tags, dyn_scale)
         TAU = ca.horzcat(U, U[:, K - 1])
         TAU_left, TAU_right = U, U
     else:
@@ -166,7 +178,7 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
         dq = Q[:, 1:] - (Q[:, :K] + Hn * QD[:, :K] + Hn ** 2 / 6 * (2 * A[:, :K] + A[:, 1:]))
         dv = QD[:, 1:] - (QD[:, :K] + Hn / 2 * (A[:, :K] + A[:, 1:]))
         b.con(ca.vec(ca.vertcat(dq, dv)), 0.0, 0.0, dyn_tags, dyn_scale)
-        TAU = idf.map(K + 1)(Q, QD, A)
+        TAU = idf.map(K + 1)(Q, QD, A) if P is None else idf.map(K + 1)(Q, QD, A, ca.repmat(P, 1, K + 1))
         b.limited(ca.vec(TAU), np.tile(-Lt, K + 1), np.tile(Lt, K + 1), "torque", joint_of, knot_of,
                   np.tile(tau_scale, K + 1))
         TAU_left, TAU_right = TAU[:, :K], TAU[:, 1:]
@@ -207,7 +219,7 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
             b.limited(d.T, z.radius, np.inf, "keep-out", zi, tags_k, z.radius)
     # objective
     Wc = ca.DM(w)
-    Wn = ca.DM(1.0 / tau_scale ** 2)
+    Wn = ca.DM(1.0 / tau_scale ** 2) if Wn_p is None else Wn_p
     if method == "shooting":
         eff = ca.mtimes(ca.mtimes(Wc.T, U ** 2), H.T)
         eff_n = ca.mtimes(ca.mtimes(Wn.T, U ** 2), H.T)
@@ -223,13 +235,21 @@ def transcribe(problem: Problem, elastic: bool = False, keep_out_samples: int = 
     W = ca.vertcat(*b.w)
     f_raw = f
     if objective.normalised and not elastic:
-        f0 = float(ca.Function("f0", [W], [f])(np.concatenate(b.w0)))
+        f0 = float(ca.Function("f0", [W], [f])(np.concatenate(b.w0)) if problem.p is None else
+                   ca.Function("f0", [W, problem.p], [f])(np.concatenate(b.w0), p_value))
         f = f / max(abs(f0), 1e-9)
     outs = [ca.vertcat(*Tsym), Q.T, QD.T, TAU.T, f_raw]
     if method == "collocation":
         outs.append(A.T)
-    unpack = ca.Function("unpack", [W], outs)
+    unpack = ca.Function("unpack", [W] if problem.p is None else [W, problem.p], outs)
     return b, W, f, unpack
+
+
+def _parametric_step(fd, n: int, substeps: int, m: int) -> ca.Function:
+    """plant.step_function's RK4 step for fd (q, qd, tau, p) -> qdd: (x, u, h, p) -> x_next."""
+    xs, us, hs, ps = ca.SX.sym("x", 2 * n), ca.SX.sym("u", n), ca.SX.sym("h"), ca.SX.sym("p", m)
+    x_next = plant.step(lambda q, qd, tau: fd(q, qd, tau, ps), xs, us, hs, "rk4", substeps)[0]
+    return ca.Function("rk4", [xs, us, hs, ps], [x_next], ["x", "u", "h", "p"], ["x_next"])
 
 
 def solver_options(verbose: bool, max_iter: int, tol: float, extra) -> dict:

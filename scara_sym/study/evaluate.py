@@ -70,6 +70,10 @@ class Context:
         self.names = [j.name for j in self.robot.spec.joints]
         self.index = {name: k for k, name in enumerate(self.robot.param_names)}
         self._payload: dict = {}
+        #: cycle tasks solved by one CycleProblem per task, built on first use (False: a fresh
+        #: pick_and_place_cycle per design, the way before; the bench compares the two)
+        self.reuse_cycles = True
+        self.cycles: dict = {}
         self.trajectories = {}
         self.coverage = {}
         for task in study.tasks:
@@ -134,6 +138,59 @@ class Context:
         except ScaraSymError as e:
             raise _study_error(self.study, f"task ({task.name})", f"reachability: {_one_line(e)}") from None
 
+    def cycle_problem(self, task):
+        """The task's CycleProblem (built once: the base robot's geometry, the scales of design 0's
+        limits), or None when it cannot serve (Coulomb friction, a build that fails: each design
+        is then solved fresh)."""
+        if task.name not in self.cycles:
+            from ..optimize.cycle_problem import CycleProblem
+
+            try:
+                inputs = self.space[0]
+                spec, _ = self.spec(self.params(inputs), inputs, 0)
+                kw = {"direction": task.get("direction")} if task.get("direction") is not None else {}
+                self.cycles[task.name] = CycleProblem(
+                    self.robot, place=task.get("place"), yaw=task.get("yaw"), up=task.get("up"),
+                    across=task.get("across"), N=task.get("N"), limits=_limits(spec), max_iter=task.get("max_iter"),
+                    varying=self.varying(), **kw)
+            except ScaraSymError:
+                self.cycles[task.name] = None
+        return self.cycles[task.name]
+
+    def varying(self) -> list:
+        """The entries of the parameter vector a design may change (params() writes them): the
+        study's parameters, its motors' Jm (B, Tc where the catalogue gives them), its gear ratios,
+        and the last link's entries a payload changes (found by merging two payloads)."""
+        st, idx = self.study, self.index
+        out = {idx[v.name] for v in st.variables if v.kind == "param"}
+        for c in st.choices:
+            j = c.joint + 1
+            if c.motors:
+                out.add(idx[f"Jm_{j}"])
+                ms = [st.motor(name) for name in c.motors]
+                if any(m.B is not None for m in ms):
+                    out.add(idx[f"B_{j}"])
+                if any(m.Tc is not None for m in ms):
+                    out |= {idx[f"Tc_pos_{j}"], idx[f"Tc_neg_{j}"]}
+            if c.gears:
+                out.add(idx[f"G_{j}"])
+        if any(v.name == "payload" for v in st.variables):
+            p = np.array(self.robot.params)
+            k = len(p) - 3 - 15
+            for mass in (1.0, 2.0):
+                merged = np.array(self.robot.with_payload(mass, st.payload_com, st.payload_inertia).params)
+                out |= {k + i for i in np.flatnonzero(merged[k:k + 10] != p[k:k + 10])}
+            if any(idx[v.name] in range(k, k + 10) for v in st.variables if v.kind == "param"):
+                out |= set(range(k, k + 10))  # the last link's own numbers vary too: the merge reaches every entry
+        return sorted(out)
+
+    def new_chunk(self) -> None:
+        """Forget the cycles' warm starts: a chunk's results depend on its designs alone (the
+        same serially, on any worker, and after a resume)."""
+        for cp in self.cycles.values():
+            if cp is not None:
+                cp.forget()
+
     # -- a design's robot ----------------------------------------------------------------------------
     def params(self, inputs: dict) -> np.ndarray:
         """The design's parameter vector."""
@@ -192,6 +249,12 @@ def context(study) -> Context:
         _CONTEXTS.clear()  # one study at a time per process
         ctx = _CONTEXTS[key] = Context(study)
     return ctx
+
+
+def _limits(spec) -> dict:
+    """The joint torque and speed limits of a design's spec (its motors' peak torque and speed)."""
+    return {"torque": [j.motor.joint_torque_limit for j in spec.joints],
+            "speed": [j.motor.joint_speed_limit for j in spec.joints]}
 
 
 def _study_error(study, where: str, msg: str):
@@ -307,16 +370,26 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                     t, q, qd, qdd, f = ctx.trajectories[task.name]
                     tau = np.asarray(f(q.T, qd.T, qdd.T, p)).T
                 else:
-                    from ..optimize import pick_and_place_cycle
+                    cp = ctx.cycle_problem(task) if ctx.reuse_cycles else None
+                    if cp is not None:
+                        cyc = cp.solve(p, limits=_limits(spec))
+                        idp = ctx.robot.parametric_functions["inverse_dynamics"]
 
-                    if robot is None:
-                        robot = ctx.robot.with_params(params=p, label=f"design {index}")
-                    lim = {"torque": [j.motor.joint_torque_limit for j in spec.joints],
-                           "speed": [j.motor.joint_speed_limit for j in spec.joints]}
-                    kw = {"direction": task.get("direction")} if task.get("direction") is not None else {}
-                    cyc = pick_and_place_cycle(robot, place=task.get("place"), yaw=task.get("yaw"), up=task.get("up"),
-                                               across=task.get("across"), N=task.get("N"), limits=lim, verbose=False,
-                                               max_iter=task.get("max_iter"), raise_on_failure=False, **kw)
+                        def hold_torque(Q):
+                            return np.asarray(idp.map(len(Q))(Q.T, 0 * Q.T, 0 * Q.T, p)).T
+                    else:
+                        from ..optimize import pick_and_place_cycle
+
+                        if robot is None:
+                            robot = ctx.robot.with_params(params=p, label=f"design {index}")
+                        kw = {"direction": task.get("direction")} if task.get("direction") is not None else {}
+                        cyc = pick_and_place_cycle(robot, place=task.get("place"), yaw=task.get("yaw"),
+                                                   up=task.get("up"), across=task.get("across"), N=task.get("N"),
+                                                   limits=_limits(spec), verbose=False, max_iter=task.get("max_iter"),
+                                                   raise_on_failure=False, **kw)
+
+                        def hold_torque(Q, robot=robot):
+                            return robot.inverse_dynamics(Q, np.zeros_like(Q), np.zeros_like(Q))
                     if not cyc.success:
                         raise _NoCycle("IPOPT found no cycle: " + "; ".join(
                             f"{half} {h.status} after {h.iterations} iterations"
@@ -328,7 +401,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                     dwell = task.get("dwell")
                     if dwell > 0:  # at rest at A and at B for `dwell` each, holding the static torque
                         Q = np.array([cyc.q_points["A"], cyc.q_points["B"]])
-                        hold = (np.asarray(robot.inverse_dynamics(Q, np.zeros_like(Q), np.zeros_like(Q))), dwell)
+                        hold = (np.asarray(hold_torque(Q)), dwell)
                 ok, label, used = _sized(ctx, view, rated, t, q, qd, qdd, tau, out, task, hold)
                 reason = "" if ok else f"over a limit: {label}"
                 for j, name in enumerate(ctx.names):
@@ -365,6 +438,7 @@ def evaluate_chunk(study, start: int, end: int, evaluate=None) -> list:
     from .designs import design_id
 
     ctx = context(study)
+    ctx.new_chunk()
     fn = evaluate or evaluate_design
     blank = {"float": math.nan, "str": "", "bool": False}
     defaults = {name: blank[kind] for name, kind in output_columns(study)}
