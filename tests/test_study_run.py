@@ -21,77 +21,10 @@ ROOT = Path(__file__).resolve().parents[1]
 Q0 = [0.0, 0.0, 0.0, 0.0]
 Q1 = [1.5707963267948966, -0.7853981633974483, 0.1, 1.5707963267948966]
 
-#: 2 x 5 x 2 x 2 x 5 = 200 designs, sized along a 0.5 s quintic (some over a limit) and a work area
-STUDY200 = f"""
-[study]
-name = "sizing200"
-robot = "scara_tutorial"
-chunk = 20
-
-[[variable]]
-name = "m_4"
-values = [0.3, 0.6]
-
-[[variable]]
-name = "B_3"
-low = 0.0
-high = 0.001
-
-[[variable]]
-name = "Jm_4"
-low = 1e-4
-high = 4e-4
-
-[sample]
-method = "lhs"
-size = 5
-seed = 3
-
-[[motor]]
-name = "A"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-price = 200.0
-
-[[motor]]
-name = "B"
-Jm = 1.13e-4
-rated_torque = 2.39
-peak_torque = 7.16
-max_speed = 524.0
-price = 290.0
-
-[[joint]]
-name = "q1"
-motors = ["A", "B"]
-gears = [50.0, 100.0]
-
-[[joint]]
-name = "q2"
-gears = [30.0, 50.0, 80.0, 100.0, 120.0]
-
-[[task]]
-name = "move"
-type = "trajectory"
-joints = [{Q0}, {Q1}]
-duration = 0.5
-samples = 21
-
-[[task]]
-name = "area"
-type = "workspace"
-shape = "annulus"
-r = [0.1, 0.4]
-phi = [-1.0, 1.0]
-z = 0.45
-spacing = 0.05
-
-[pareto]
-x = "move.rms_util_q1"
-y = "motors_price"
-"""
+#: 2 x 5 x 2 x 2 x 5 = 200 designs, sized along a 0.5 s quintic (some over a limit) and a work area (the
+#: shipped file; the tests' variants change a few of its lines)
+STUDY_FILE = ROOT / "scara_sym" / "studies" / "sizing200.toml"
+STUDY200 = STUDY_FILE.read_text(encoding="utf-8")
 
 
 @pytest.fixture(scope="module")

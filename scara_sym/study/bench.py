@@ -25,81 +25,25 @@ from pathlib import Path
 
 from .designs import DesignSpace
 
-__all__ = ["main", "bench_study", "STUDY"]
+__all__ = ["main", "bench_study", "bench_sweep", "STUDY_NAME"]
 
-STUDY = """
-[study]
-name = "bench"
-robot = "scara_tutorial"
-chunk = {chunk}
+#: the shipped study file the bench runs (scara_sym/studies/), its chunk and sample size set here
+STUDY_NAME = "bench_sizing"
 
-[[variable]]
-name = "payload"
-values = [0.0, 0.5, 1.0, 2.0]
-
-[[variable]]
-name = "m_2"
-low = 1.0
-high = 2.0
-
-[sample]
-method = "lhs"
-size = {size}
-seed = 0
-
-[[motor]]
-name = "S-400W"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-price = 200.0
-
-[[motor]]
-name = "S-750W"
-Jm = 1.13e-4
-rated_torque = 2.39
-peak_torque = 7.16
-max_speed = 524.0
-price = 290.0
-
-[[joint]]
-name = "q1"
-motors = ["S-400W", "S-750W"]
-gears = [50.0, 80.0, 100.0]
-
-[[joint]]
-name = "q2"
-motors = ["S-400W", "S-750W"]
-gears = [30.0, 60.0]
-
-[[task]]
-name = "move"
-type = "trajectory"
-joints = [[0.0, 0.0, 0.0, 0.0], [1.5707963267948966, -0.7853981633974483, 0.1, 1.5707963267948966]]
-duration = 0.8
-samples = 51
-
-[[task]]
-name = "area"
-type = "workspace"
-shape = "rectangle"
-x = [0.15, 0.40]
-y = [-0.10, 0.10]
-z = 0.45
-spacing = 0.01
-"""
-
-#: designs per sample row of STUDY: 4 payloads x (2 x 3) x (2 x 2) choices
+#: designs per sample row of the bench study: 4 payloads x (2 x 3) x (2 x 2) choices
 PER_ROW = 4 * 6 * 4
 
 
 def _study(folder: Path, designs: int, chunk: int):
     from .reader import read_study
 
+    from . import shipped_studies
+    from .overrides import set_values
+
     size = max(1, round(designs / PER_ROW))
     path = folder / f"bench_{size}_{chunk}.toml"
-    path.write_text(STUDY.format(chunk=chunk, size=size))
+    text = shipped_studies()[STUDY_NAME].read_text(encoding="utf-8")
+    path.write_text(set_values(text, {"study.chunk": chunk, "sample.size": size}), encoding="utf-8")
     return read_study(path)
 
 
@@ -118,7 +62,7 @@ def _timed_run(study, out: Path, **kw) -> tuple[float, object]:
     return time.perf_counter() - t0, res
 
 
-def bench_study(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: int = 0, dask: bool = True,
+def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: int = 0, dask: bool = True,
                 out=print) -> dict:
     """Run the measurements; returns the figures (also printed through `out`)."""
     from .evaluate import context
@@ -144,12 +88,14 @@ def bench_study(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
         figures["row_bytes"] = sum(len(r) + 1 for r in rows[1:]) / (len(rows) - 1)
         figures["columns"] = len(res.columns)
         if dask:
-            from dask.distributed import Client, LocalCluster
+            from dask.distributed import Client
+
+            from .runner import local_cluster
 
             rate1 = None
             for k in workers:
                 t0 = time.perf_counter()
-                cluster = LocalCluster(n_workers=k, threads_per_worker=1, processes=True, dashboard_address=None)
+                cluster = local_cluster(k)
                 client = Client(cluster)
                 start = time.perf_counter() - t0
                 try:
@@ -184,22 +130,48 @@ def bench_study(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                     cluster.close()
         out(f"  row:        {figures['row_bytes']:9.0f} bytes of CSV per design ({figures['columns']} columns)")
         if cycles:
-            from .reader import parse_study
-
-            text = STUDY.format(chunk=cycles, size=1).split("[[task]]")[0] + (
-                '[[task]]\nname = "cycle"\ntype = "cycle"\nN = [4, 10, 4]\nmax_iter = 150\n')
-            cst = parse_study(text, source=str(tmp / "cycle.toml"))
-            from .evaluate import evaluate_design
-
-            ctx = context(cst)
-            times = []
-            for i in range(min(cycles, len(ctx.space))):
-                times.append(evaluate_design(ctx, i, ctx.space[i])["seconds"])
-            figures["cycle_design_seconds"] = sum(times) / len(times)
-            out(f"  cycle:      {figures['cycle_design_seconds']:9.3f} s per design (mean of {len(times)}; "
-                f"the Robot with the design's numbers and two IPOPT solves of N = (4, 10, 4))")
+            figures.update(bench_cycles(cycles, out))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    return figures
+
+
+def bench_cycles(count: int, out=print) -> dict:
+    """A cycle design's cost, before and after: the first `count` designs of the shipped motor_gear
+    study (the standard cycle in minimum time, a motion, a work area), each evaluated with a fresh
+    pick_and_place_cycle (a Robot with the design's numbers, two transcriptions, two IPOPT
+    solvers: the way before) and with the task's CycleProblem (built once; one solve per half)."""
+    from . import shipped_studies
+    from .evaluate import context, evaluate_design
+    from .reader import read_study
+
+    st = read_study(shipped_studies()["motor_gear"])
+    ctx = context(st)
+    k = min(count, len(ctx.space))
+    cycle = next(t for t in st.tasks if t.type == "cycle")
+    t0 = time.perf_counter()
+    problem = ctx.cycle_problem(cycle)
+    build = time.perf_counter() - t0
+    figures, rows = {"cycle_build_seconds": build}, {}
+    for reuse in (False, True):
+        ctx.reuse_cycles = reuse
+        ctx.new_chunk()
+        t0 = time.perf_counter()
+        rows[reuse] = [evaluate_design(ctx, i, ctx.space[i]) for i in range(k)]
+        figures["cycle_design_seconds" + ("_reused" if reuse else "")] = (time.perf_counter() - t0) / k
+    ctx.reuse_cycles = True
+    same = sum(a["status"] == b["status"] for a, b in zip(rows[False], rows[True]))
+    dt = [abs(a["cycle_time"] / b["cycle_time"] - 1) for a, b in zip(rows[False], rows[True])
+          if a["cycle_time"] == a["cycle_time"] and b["cycle_time"] == b["cycle_time"]]
+    before, after = figures["cycle_design_seconds"], figures["cycle_design_seconds_reused"]
+    figures["cycle_speedup"] = before / after
+    out(f"  cycle:      {before:9.3f} s per design fresh (a Robot with the design's numbers, two transcriptions "
+        f"and IPOPT solvers, two solves), mean of the first {k} designs of motor_gear")
+    out(f"              {after:9.3f} s per design reused (one CycleProblem, built once in {build:.2f} s"
+        f"{'' if problem is not None else ' - not available, fresh solves'}; one solve per half, warm-started "
+        f"from the chunk's previous design): {before / after:.2f}x")
+    out(f"              same status in {same} of {k} designs; cycle times of both solved agree to "
+        f"{max(dt, default=float('nan')):.1e} (relative)")
     return figures
 
 
@@ -208,14 +180,19 @@ def main(argv=None) -> int:
     p.add_argument("--designs", type=int, default=2000, help="designs of the sizing study (default 2000)")
     p.add_argument("--chunk", type=int, default=50, help="designs per chunk (default 50)")
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="LocalCluster sizes (default 1 2)")
-    p.add_argument("--cycles", type=int, default=0, help="also time this many cycle designs (default 0)")
+    p.add_argument("--cycles", type=int, default=8, help="time this many cycle designs, fresh and reused "
+                                                         "(default 8; 0: none)")
     p.add_argument("--no-dask", dest="dask", action="store_false", help="serial only")
     p.add_argument("--json", metavar="PATH", help="write the figures as JSON")
     args = p.parse_args(argv)
-    figures = bench_study(args.designs, args.chunk, tuple(args.workers), args.cycles, args.dask)
+    figures = bench_sweep(args.designs, args.chunk, tuple(args.workers), args.cycles, args.dask)
     if args.json:
         Path(args.json).write_text(json.dumps(figures, indent=1) + "\n")
     return 0
+
+
+#: the name the bench had before `bench-sweep` (the same function)
+bench_study = bench_sweep
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -38,7 +38,7 @@ from .evaluate import context, evaluate_chunk, output_columns
 from .errors import StudyError
 from .reader import Study, read_study
 
-__all__ = ["run", "StudyResults", "read_results", "columns_of", "CHUNKS", "WRITTEN_BY"]
+__all__ = ["run", "StudyResults", "read_results", "columns_of", "local_cluster", "CHUNKS", "WRITTEN_BY", "WORKER_ENV"]
 
 WRITTEN_BY = "scara-sym study"
 CHUNKS = "chunks"
@@ -303,12 +303,28 @@ def _client(workers, scheduler, client):
     """(client, owned): the Dask client to use; owned: made here, closed after the run."""
     if client is not None:
         return client, False
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     if scheduler is not None:
         return Client(scheduler), True
-    cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None)
-    return Client(cluster), True
+    return Client(local_cluster(int(workers))), True
+
+
+#: each worker process's native thread pools: one thread (a worker is one core's worth of work; BLAS
+#: or OpenMP threads of their own would oversubscribe the cores the other workers use)
+WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+              "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+
+
+def local_cluster(workers: int):
+    """A dask.distributed LocalCluster of `workers` processes of one thread each, their native
+    thread pools at one thread (WORKER_ENV), no dashboard."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    env = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **WORKER_ENV}
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
 
 def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = None, client=None,
@@ -362,7 +378,9 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
     if failed:
         raise StudyError(f"{len(failed)} chunk(s) failed and were not written (resume to retry them): "
                          + "; ".join(f"chunk {k}: {msg}" for k, msg in failed[:3]))
-    if len(folder.done()) == len(folder.plan()):
+    # the chunks checked before the run and those written in it (not read back again: the end of a
+    # run is serial work while the workers idle)
+    if len(done) + len(todo) == len(folder.plan()):
         folder.consolidate()
     return read_results(folder.folder)
 

@@ -1,0 +1,63 @@
+"""The cycle built once (CycleProblem: the varied parameters a CasADi parameter of one NLP per
+half) against a fresh pick_and_place_cycle on the Robot with the design's numbers (folded
+Functions, its own transcription and solver) for three designs: the same cycle time to the
+solver's tolerance; and the study's cycle task through it against the fresh solve."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import scara_sym
+from scara_sym.errors import InputError
+from scara_sym.optimize import pick_and_place_cycle
+from scara_sym.optimize.cycle_problem import CycleProblem
+
+N = (3, 8, 3)
+VARY = ("m_2", "G_1", "G_2", "Jm_1", "m_4")
+
+
+def _limits(robot):
+    return {"torque": [j.motor.joint_torque_limit for j in robot.spec.joints],
+            "speed": [j.motor.joint_speed_limit for j in robot.spec.joints]}
+
+
+@pytest.fixture(scope="module")
+def setup():
+    base = scara_sym.load(backend="interpreted")
+    names = list(base.param_names)
+    varying = [names.index(x) for x in VARY]
+    problem = CycleProblem(base, N=N, limits=_limits(base), max_iter=300, varying=varying)
+    return base, names, problem
+
+
+def test_reused_problem_gives_the_fresh_cycle_time(setup):
+    base, names, problem = setup
+    changes = [{"m_2": 1.3, "G_1": 1.2}, {"m_2": 0.8, "G_2": 1.5, "Jm_1": 2.0}, {"m_4": 2.0, "G_1": 0.8}]
+    for k, change in enumerate(changes):  # solved in a row: the 2nd and 3rd start from the previous solution
+        p = np.array(base.params, dtype=float)
+        for name, factor in change.items():
+            p[names.index(name)] *= factor
+        robot = base.with_params(params=p)
+        fresh = pick_and_place_cycle(robot, N=N, limits=_limits(robot), verbose=False, max_iter=300)
+        reused = problem.solve(p, limits=_limits(robot))
+        assert fresh.success and reused.success, k
+        assert reused.cycle_time == pytest.approx(fresh.cycle_time, rel=1e-6), k
+        np.testing.assert_allclose(reused.leg_times, fresh.leg_times, rtol=1e-3, atol=1e-5)
+        # the re-simulation of the reused solution uses the design's own dynamics
+        assert reused.max_deviation < 1e-3
+
+
+def test_a_parameter_not_built_to_vary_is_refused(setup):
+    base, names, problem = setup
+    p = np.array(base.params, dtype=float)
+    p[names.index("m_3")] *= 1.1
+    with pytest.raises(InputError, match="m_3"):
+        problem.solve(p)
+    with pytest.raises(InputError, match="63|finite"):
+        problem.solve(p[:-1])
+
+
+def test_coulomb_friction_is_refused():
+    base = scara_sym.load(backend="interpreted")
+    with pytest.raises(InputError, match="Coulomb"):
+        CycleProblem(base.with_params(Tc_pos_1=0.05, Tc_neg_1=-0.05), N=N)
