@@ -10,8 +10,8 @@
 #
 # Here: three motors and five gear ratios on each of q1 and q2, 225 designs, with a 2 kg payload;
 # each must follow the tutorial's example-4 move in 0.5 s within its motors' peak torque, speed
-# and rated (RMS) torque, and reach a tray. `scara-sym study FILE -o DIR` does the same from the
-# command line, on a Dask cluster with `--workers N` (docs/study.md).
+# and rated (RMS) torque, and reach a tray. `scara-sym sweep FILE -o DIR` does the same from the
+# command line, on a Dask cluster with `--workers N` or `--scheduler ADDRESS` (docs/study.md).
 #
 # *Regenerate with `python -m scara_sym.notebooks 14`.*
 
@@ -23,7 +23,8 @@ import numpy as np
 from IPython.display import Image, display
 
 from scara_sym.plots.study import plot_pareto
-from scara_sym.study import DesignSpace, parse_study, read_results, run
+from scara_sym.study import DesignSpace, read_results, read_study, shipped_studies
+from scara_sym.sweep import run
 
 scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb14_")  # removed when the kernel exits
 work = Path(scratch.name)
@@ -31,79 +32,19 @@ work = Path(scratch.name)
 # %% [markdown]
 # ## The study file
 #
-# The catalogue's figures are of the kind a 200 / 400 / 750 W servo's data sheet gives; they
-# describe no product, and the prices are made up. `price` and `mass` are attributes of our own:
-# the study sums them per design (`motors_price`, `motors_mass`).
+# The study is a file shipped with the package, `scara_sym/studies/servo_sizing.toml`. `price` and
+# `mass` are attributes of our own: the study sums them per design (`motors_price`, `motors_mass`).
 
 # %%
-text = '''
-[study]
-name = "nb14"
-robot = "scara_tutorial"
-chunk = 25
-
-[[variable]]
-name = "payload"
-values = [2.0]
-
-[[motor]]
-name = "S-200W"
-Jm = 2.1e-5
-rated_torque = 0.64
-peak_torque = 1.91
-max_speed = 628.0
-mass = 0.8
-price = 150.0
-
-[[motor]]
-name = "S-400W"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-mass = 1.2
-price = 200.0
-
-[[motor]]
-name = "S-750W"
-Jm = 1.13e-4
-rated_torque = 2.39
-peak_torque = 7.16
-max_speed = 524.0
-mass = 2.3
-price = 290.0
-
-[[joint]]
-name = "q1"
-motors = ["S-200W", "S-400W", "S-750W"]
-gears = [30.0, 45.0, 60.0, 80.0, 100.0]
-
-[[joint]]
-name = "q2"
-motors = ["S-200W", "S-400W", "S-750W"]
-gears = [30.0, 45.0, 60.0, 80.0, 100.0]
-
-[[task]]
-name = "move"
-type = "trajectory"
-joints = [[0.0, 0.0, 0.0, 0.0], [1.5707963267948966, -0.7853981633974483, 0.1, 1.5707963267948966]]
-duration = 0.5
-samples = 51
-
-[[task]]
-name = "tray"
-type = "workspace"
-shape = "rectangle"
-x = [0.15, 0.40]
-y = [-0.10, 0.10]
-z = 0.45
-spacing = 0.01
-
-[pareto]
-x = "motors_price"
-y = "move.rms_util_q1"
-'''
-study = parse_study(text, source=str(work / "nb14.toml"))
+path = shipped_studies()["servo_sizing"]  # scara_sym/studies/servo_sizing.toml
+study = read_study(path)
+print(f"{study.name}: {study.description or path.name}")
+for m in study.motors:
+    print(f"  motor {m.name}: Jm {m.Jm:.3g} kg m^2, rated {m.rated_torque:g} N m, peak {m.peak_torque:g} N m, "
+          f"{m.max_speed:g} rad/s")
+for c in study.choices:
+    print(f"  joint q{c.joint + 1}: motors {', '.join(c.motors)}; gear ratios {', '.join(f'{g:g}' for g in c.gears)}")
+print("  tasks:", ", ".join(f"{t.name} ({t.type})" for t in study.tasks))
 space = DesignSpace(study)
 print(f"{len(space)} designs; design 50 is {space[50]}")
 
