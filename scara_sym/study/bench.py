@@ -1,18 +1,20 @@
-"""`scara-sym bench-sweep` (alias `bench-study`): what a design costs and how a study scales, measured in one run.
+"""`scara-sym bench-sweep` (alias `bench-study`): what a design costs and how a sweep scales, in one run.
 
     scara-sym bench-sweep [--designs N] [--chunk C] [--workers 1 2] [--cycles K] [--json PATH] [--no-dask]
 
-A sizing study of N designs (the tutorial's SCARA, motors and gears on q1 and q2, payloads and
-a sampled mass of link 2, one joint motion and one work area: about 5 ms of work per design) is run
-serially, then on LocalClusters of 1 and 2 worker processes (their start timed apart), each into a
-fresh results folder. Printed per run: designs per second, the scaling efficiency against one
-worker (rate_k / (k rate_1)) and the share of the workers' time spent in the designs' own
-evaluation (the rest: scheduling, transfer, writing, and on a shared machine other work); then the per-design cost (the rows' own evaluation time against
-the run's wall time per design: the rest is chunking, writing, scheduling), Dask's overhead per
-task (the same designs in chunks of 1 and of C: the difference over the difference of task
-counts), the size of a row in the CSV, and with --cycles K the cost of K minimum-time cycle
-designs. docs/scaling.md works out a 10^6-design study from these figures. The figures are only
-as quiet as the machine: read the ratios of one run.
+A sizing study of N designs (the shipped scara_sym/studies/bench_sizing.toml: the tutorial's
+SCARA, motors and gears on q1 and q2, payloads and a sampled mass of link 2, one joint motion and
+one work area: about 5 ms of work per design) is run serially, then on LocalClusters of 1 and 2
+worker processes (their start timed apart; one thread each, native thread pools at one thread),
+each into a fresh results folder. Printed per run, with the machine's load average: designs per
+second, the scaling efficiency against one worker (rate_k / (k rate_1)) and the share of the
+workers' time spent in the designs' own evaluation (the rest: scheduling, transfer, writing, and
+on a shared machine other work); Dask's overhead per task (the same designs in chunks of 1 and
+of C: the difference over the difference of task counts), the size of a row in the CSV; and the
+cost of a minimum-time cycle design before and after (--cycles K, default 8: the first K designs
+of motor_gear.toml with a fresh pick_and_place_cycle each, then with the task's CycleProblem
+built once). docs/scaling.md works out a 10^6-design study from these figures. The figures are
+only as quiet as the machine: read the ratios of one run, and the load beside them.
 """
 from __future__ import annotations
 
@@ -45,6 +47,17 @@ def _study(folder: Path, designs: int, chunk: int):
     text = shipped_studies()[STUDY_NAME].read_text(encoding="utf-8")
     path.write_text(set_values(text, {"study.chunk": chunk, "sample.size": size}), encoding="utf-8")
     return read_study(path)
+
+
+def load_average() -> float:
+    """The machine's 1-minute load average (nan where the system does not give one): printed with
+    each figure, since on a shared machine it says how much of the cores the run had."""
+    import os
+
+    try:
+        return os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return float("nan")
 
 
 def _warm(study) -> None:
@@ -80,10 +93,10 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
             f"{figures['context_seconds']:.3f} s, once per process")
         wall, res = _timed_run(st, tmp / "serial")
         per_design = sum(r["seconds"] for r in res.rows) / len(res.rows)
-        figures["serial"] = {"seconds": wall, "designs_per_second": n / wall}
+        figures["serial"] = {"seconds": wall, "designs_per_second": n / wall, "load": load_average()}
         figures["design_seconds"] = per_design
         out(f"  serial:     {n / wall:9.1f} designs/s  ({wall:.2f} s; a design's own evaluation {per_design * 1e3:.2f} ms, "
-            f"{100 * per_design * n / wall:.0f} % of the wall time)")
+            f"{100 * per_design * n / wall:.0f} % of the wall time; load {figures['serial']['load']:.2f})")
         rows = (tmp / "serial" / "results.csv").read_text().splitlines()
         figures["row_bytes"] = sum(len(r) + 1 for r in rows[1:]) / (len(rows) - 1)
         figures["columns"] = len(res.columns)
@@ -108,10 +121,11 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                     # scheduling, transfer, writing and waiting (on a shared machine: to other work)
                     busy = sum(r["seconds"] for r in dres.rows) / (k * wall)
                     figures[f"workers_{k}"] = {"seconds": wall, "designs_per_second": rate, "efficiency": eff,
-                                               "busy": busy, "cluster_start_seconds": start}
+                                               "busy": busy, "cluster_start_seconds": start,
+                                               "load": load_average()}
                     out(f"  {k} worker{'s' if k > 1 else ' '}:  {rate:9.1f} designs/s  ({wall:.2f} s; efficiency "
                         f"{eff:.2f} per worker against 1 worker; workers busy with designs {100 * busy:.0f} % of "
-                        f"the time; cluster start {start:.1f} s)")
+                        f"the time; cluster start {start:.1f} s; load {load_average():.2f})")
                     if k == max(workers):
                         few = min(n, 200)
                         small = _study(tmp, few, 1)
@@ -124,7 +138,7 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                         per_task = (w1 - w2) / (m - 2)
                         figures["task_overhead_seconds"] = per_task
                         out(f"  per task:   {per_task * 1e3:9.2f} ms of overhead ({m} designs in {m} tasks: {w1:.2f} s, "
-                            f"in 2 tasks: {w2:.2f} s; scheduling, transfer, one file per chunk)")
+                            f"in 2 tasks: {w2:.2f} s; scheduling, transfer, one file per chunk; load {load_average():.2f})")
                 finally:
                     client.close()
                     cluster.close()
@@ -159,6 +173,7 @@ def bench_cycles(count: int, out=print) -> dict:
         t0 = time.perf_counter()
         rows[reuse] = [evaluate_design(ctx, i, ctx.space[i]) for i in range(k)]
         figures["cycle_design_seconds" + ("_reused" if reuse else "")] = (time.perf_counter() - t0) / k
+        figures["cycle_load" + ("_reused" if reuse else "")] = load_average()
     ctx.reuse_cycles = True
     same = sum(a["status"] == b["status"] for a, b in zip(rows[False], rows[True]))
     dt = [abs(a["cycle_time"] / b["cycle_time"] - 1) for a, b in zip(rows[False], rows[True])
@@ -166,10 +181,11 @@ def bench_cycles(count: int, out=print) -> dict:
     before, after = figures["cycle_design_seconds"], figures["cycle_design_seconds_reused"]
     figures["cycle_speedup"] = before / after
     out(f"  cycle:      {before:9.3f} s per design fresh (a Robot with the design's numbers, two transcriptions "
-        f"and IPOPT solvers, two solves), mean of the first {k} designs of motor_gear")
+        f"and IPOPT solvers, two solves), mean of the first {k} designs of motor_gear; load "
+        f"{figures['cycle_load']:.2f}")
     out(f"              {after:9.3f} s per design reused (one CycleProblem, built once in {build:.2f} s"
         f"{'' if problem is not None else ' - not available, fresh solves'}; one solve per half, warm-started "
-        f"from the chunk's previous design): {before / after:.2f}x")
+        f"from the chunk's previous design): {before / after:.2f}x; load {figures['cycle_load_reused']:.2f}")
     out(f"              same status in {same} of {k} designs; cycle times of both solved agree to "
         f"{max(dt, default=float('nan')):.1e} (relative)")
     return figures

@@ -191,6 +191,7 @@ class _Folder:
         from ..version import VERSION
 
         self.folder, self.study, self.space, self.chunk = folder, study, space, chunk
+        self.written: dict = {}  # chunk -> its rows, written in this run
         self.columns = columns_of(study, space)
         meta = {"written_by": WRITTEN_BY, "version": VERSION, "study": study.name, "study_sha256": study.text_sha256,
                 "source": study.source, "designs": len(space), "chunk": chunk, "columns": self.columns}
@@ -238,7 +239,20 @@ class _Folder:
         return out
 
     def write(self, k: int, rows: list) -> None:
+        """Chunk k's rows into its file (atomically), kept in memory too, as the file reads back."""
         _write_atomic(_chunk_path(self.folder, k), _csv_text(self.columns, rows))
+        conv = {"float": float, "int": int, "bool": bool, "str": str}
+        self.written[k] = [{c: conv[t](r[c]) for c, t in self.columns} for r in rows]
+
+    def results(self) -> "StudyResults":
+        """Every chunk there: those written in this run from memory, the others read from their files."""
+        rows = []
+        for k, _, _ in self.plan():
+            if k in self.written:
+                rows += self.written[k]
+            elif _chunk_path(self.folder, k).is_file():
+                rows += _read_csv(_chunk_path(self.folder, k), self.columns)
+        return StudyResults(rows, self.columns, self.folder, self.study.name, len(self.space))
 
     def consolidate(self) -> Path:
         """results.csv: every chunk's rows in design order (written under a temporary name, renamed)."""
@@ -382,7 +396,7 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
     # run is serial work while the workers idle)
     if len(done) + len(todo) == len(folder.plan()):
         folder.consolidate()
-    return read_results(folder.folder)
+    return folder.results()
 
 
 def _run_dask(study, folder: _Folder, todo: list, bar: _Progress, evaluate, client, owned: bool) -> list:
