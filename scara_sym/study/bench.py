@@ -88,7 +88,7 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
         t0 = time.perf_counter()
         context(st)
         figures["context_seconds"] = time.perf_counter() - t0
-        out(f"bench-study: {n} designs of a sizing study (one motion, one work area), chunks of {chunk}")
+        out(f"bench-sweep: {n} designs of a sizing study (one motion, one work area), chunks of {chunk}")
         out(f"  context (robot, parametric inverse dynamics, the motion, the work area): "
             f"{figures['context_seconds']:.3f} s, once per process")
         wall, res = _timed_run(st, tmp / "serial")
@@ -166,14 +166,17 @@ def bench_cycles(count: int, out=print) -> dict:
     t0 = time.perf_counter()
     problem = ctx.cycle_problem(cycle)
     build = time.perf_counter() - t0
-    figures, rows = {"cycle_build_seconds": build}, {}
+    figures, rows, spent = {"cycle_build_seconds": build}, {False: [], True: []}, {False: 0.0, True: 0.0}
+    ctx.new_chunk()
+    for i in range(k):  # fresh and reused in turn, design by design: the machine's load drifts for both alike
+        for reuse in (False, True):
+            ctx.reuse_cycles = reuse
+            t0 = time.perf_counter()
+            rows[reuse].append(evaluate_design(ctx, i, ctx.space[i]))
+            spent[reuse] += time.perf_counter() - t0
     for reuse in (False, True):
-        ctx.reuse_cycles = reuse
-        ctx.new_chunk()
-        t0 = time.perf_counter()
-        rows[reuse] = [evaluate_design(ctx, i, ctx.space[i]) for i in range(k)]
-        figures["cycle_design_seconds" + ("_reused" if reuse else "")] = (time.perf_counter() - t0) / k
-        figures["cycle_load" + ("_reused" if reuse else "")] = load_average()
+        figures["cycle_design_seconds" + ("_reused" if reuse else "")] = spent[reuse] / k
+    figures["cycle_load"] = figures["cycle_load_reused"] = load_average()
     ctx.reuse_cycles = True
     same = sum(a["status"] == b["status"] for a, b in zip(rows[False], rows[True]))
     dt = [abs(a["cycle_time"] / b["cycle_time"] - 1) for a, b in zip(rows[False], rows[True])
