@@ -186,3 +186,42 @@ def test_pareto_front_edges():
     assert pareto_front([[1.0, 2.0], [1.0, 3.0], [2.0, 2.0]]).tolist() == [0]
     with pytest.raises(ScaraSymError, match="pareto_front: points must be"):
         pareto_front([1.0, 2.0])
+
+
+# -- the sweep's names, one shipped file with changes made in code -------------------------------------
+
+def test_set_values_changes_a_shipped_study_and_refuses_what_it_cannot():
+    import tomllib
+
+    from scara_sym.study import StudyError, shipped_studies
+    from scara_sym.study.overrides import set_values
+
+    path = shipped_studies()["bench_sizing"]
+    text = path.read_text(encoding="utf-8")
+    new = set_values(text, {"study.chunk": 7, "sample.size": 2, "study.description": 'a "quoted" one'})
+    doc, old = tomllib.loads(new), tomllib.loads(text)
+    assert doc["study"]["chunk"] == 7 and doc["sample"]["size"] == 2 and doc["study"]["description"] == 'a "quoted" one'
+    assert doc["motor"] == old["motor"] and doc["task"] == old["task"]  # nothing else changed
+    st = parse_study(new, source=str(path))
+    assert st.chunk == 7 and len(DesignSpace(st)) == 2 * 96
+    for bad, what in (({"motor.Jm": 1.0}, "single \\[motor\\]"), ({"nosuch.x": 1}, "nosuch"), ({"chunk": 1}, "table.key"),
+                      ({"study.chunk": [1]}, "no number")):
+        with pytest.raises(StudyError, match=what):
+            set_values(text, bad)
+
+
+def test_sweep_names_are_the_study_commands(tmp_path, monkeypatch):
+    from scara_sym import cli, sweep
+    from scara_sym.study import shipped_studies
+    from scara_sym.study.overrides import set_values
+
+    parser = cli.build_parser()
+    assert parser.parse_args(["sweep", "s.toml", "-o", "o"]).func is parser.parse_args(["study", "s.toml", "-o", "o"]).func
+    assert cli.PASS_THROUGH["bench-sweep"] == cli.PASS_THROUGH["bench-study"]
+    path = tmp_path / "small.toml"  # 96 designs of the bench's study, one chunk
+    path.write_text(set_values(shipped_studies()["bench_sizing"].read_text(encoding="utf-8"),
+                               {"study.chunk": 96, "sample.size": 1}), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    res = sweep.run(path, progress=False)  # the default folder, in the current one
+    assert res.complete and len(res) == 96 and res.folder == sweep.default_folder(sweep.read_study(path))
+    assert (tmp_path / "bench-results" / "results.csv").is_file()

@@ -260,7 +260,7 @@ def test_the_command_line(study200, tmp_path, capsys):
     from scara_sym.cli import main
 
     out = tmp_path / "out"
-    assert main(["study", study200.source, "-o", str(out), "--chunk", "100"]) == 0
+    assert main(["sweep", study200.source, "-o", str(out), "--chunk", "100"]) == 0
     text = capsys.readouterr().out
     assert "study sizing200: 200 of 200 designs" in text and "Pareto front of move.rms_util_q1 and motors_price" in text
     assert (out / "pareto_move_rms_util_q1_motors_price.png").stat().st_size > 10_000
