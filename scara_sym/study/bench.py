@@ -60,6 +60,11 @@ def load_average() -> float:
         return float("nan")
 
 
+def _cpu() -> float:
+    """This process's CPU time [s], all threads (what a worker spent, whatever the load)."""
+    return time.process_time()
+
+
 def _warm(study) -> None:
     """Build the study's context in a worker (outside the timed run)."""
     from .evaluate import context
@@ -75,7 +80,7 @@ def _timed_run(study, out: Path, **kw) -> tuple[float, object]:
     return time.perf_counter() - t0, res
 
 
-def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: int = 0, dask: bool = True,
+def bench_sweep(designs: int = 4000, chunk: int = 200, workers=(1, 2), cycles: int = 0, dask: bool = True,
                 out=print) -> dict:
     """Run the measurements; returns the figures (also printed through `out`)."""
     from .evaluate import context
@@ -91,12 +96,16 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
         out(f"bench-sweep: {n} designs of a sizing study (one motion, one work area), chunks of {chunk}")
         out(f"  context (robot, parametric inverse dynamics, the motion, the work area): "
             f"{figures['context_seconds']:.3f} s, once per process")
+        c0 = _cpu()
         wall, res = _timed_run(st, tmp / "serial")
+        cpu1 = (_cpu() - c0) / n
         per_design = sum(r["seconds"] for r in res.rows) / len(res.rows)
-        figures["serial"] = {"seconds": wall, "designs_per_second": n / wall, "load": load_average()}
+        figures["serial"] = {"seconds": wall, "designs_per_second": n / wall, "load": load_average(),
+                             "cpu_per_design": cpu1}
         figures["design_seconds"] = per_design
         out(f"  serial:     {n / wall:9.1f} designs/s  ({wall:.2f} s; a design's own evaluation {per_design * 1e3:.2f} ms, "
-            f"{100 * per_design * n / wall:.0f} % of the wall time; load {figures['serial']['load']:.2f})")
+            f"{100 * per_design * n / wall:.0f} % of the wall time; CPU {cpu1 * 1e3:.2f} ms per design; "
+            f"load {figures['serial']['load']:.2f})")
         rows = (tmp / "serial" / "results.csv").read_text().splitlines()
         figures["row_bytes"] = sum(len(r) + 1 for r in rows[1:]) / (len(rows) - 1)
         figures["columns"] = len(res.columns)
@@ -113,7 +122,15 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                 start = time.perf_counter() - t0
                 try:
                     client.run(_warm, st)  # each worker's context, outside the timing
+                    w0, c0 = client.run(_cpu), _cpu()
                     wall, dres = _timed_run(st, tmp / f"dask{k}", client=client)
+                    w1, c1 = client.run(_cpu), _cpu()
+                    # CPU per design in the workers and in this process (the client and, for a
+                    # LocalCluster, the scheduler): against the serial CPU per design, the share of
+                    # the work that is ours to lose, whatever else the machine runs
+                    cpu_w = sum(w1[a] - w0[a] for a in w1) / n
+                    cpu_c = (c1 - c0) / n
+                    cpu_eff = cpu1 / (cpu_w + cpu_c)
                     rate = n / wall
                     rate1 = rate if k == 1 else rate1
                     eff = rate / (k * rate1) if rate1 else float("nan")
@@ -122,10 +139,13 @@ def bench_sweep(designs: int = 2000, chunk: int = 50, workers=(1, 2), cycles: in
                     busy = sum(r["seconds"] for r in dres.rows) / (k * wall)
                     figures[f"workers_{k}"] = {"seconds": wall, "designs_per_second": rate, "efficiency": eff,
                                                "busy": busy, "cluster_start_seconds": start,
-                                               "load": load_average()}
+                                               "load": load_average(), "cpu_workers_per_design": cpu_w,
+                                               "cpu_client_per_design": cpu_c, "cpu_efficiency": cpu_eff}
                     out(f"  {k} worker{'s' if k > 1 else ' '}:  {rate:9.1f} designs/s  ({wall:.2f} s; efficiency "
                         f"{eff:.2f} per worker against 1 worker; workers busy with designs {100 * busy:.0f} % of "
                         f"the time; cluster start {start:.1f} s; load {load_average():.2f})")
+                    out(f"              CPU per design {cpu_w * 1e3:.2f} ms in the workers + {cpu_c * 1e3:.2f} ms in the "
+                        f"client and scheduler: {cpu_eff:.2f} of the serial run's CPU efficiency")
                     if k == max(workers):
                         few = min(n, 200)
                         small = _study(tmp, few, 1)
@@ -196,8 +216,9 @@ def bench_cycles(count: int, out=print) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="scara-sym bench-sweep", description=__doc__.split("\n\n")[0])
-    p.add_argument("--designs", type=int, default=2000, help="designs of the sizing study (default 2000)")
-    p.add_argument("--chunk", type=int, default=50, help="designs per chunk (default 50)")
+    p.add_argument("--designs", type=int, default=4000, help="designs of the sizing study (default 4000)")
+    p.add_argument("--chunk", type=int, default=200, help="designs per chunk (default 200: 20 chunks per worker "
+                                                          "of 2 for the default designs)")
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="LocalCluster sizes (default 1 2)")
     p.add_argument("--cycles", type=int, default=8, help="time this many cycle designs, fresh and reused "
                                                          "(default 8; 0: none)")

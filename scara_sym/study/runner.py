@@ -38,7 +38,7 @@ from .evaluate import context, evaluate_chunk, output_columns
 from .errors import StudyError
 from .reader import Study, read_study
 
-__all__ = ["run", "StudyResults", "read_results", "columns_of", "local_cluster", "CHUNKS", "WRITTEN_BY", "WORKER_ENV"]
+__all__ = ["run", "StudyResults", "read_results", "columns_of", "local_cluster", "chunk_task", "CHUNKS", "WRITTEN_BY", "WORKER_ENV"]
 
 WRITTEN_BY = "scara-sym study"
 CHUNKS = "chunks"
@@ -238,11 +238,13 @@ class _Folder:
             out.add(k)
         return out
 
-    def write(self, k: int, rows: list) -> None:
-        """Chunk k's rows into its file (atomically), kept in memory too, as the file reads back."""
-        _write_atomic(_chunk_path(self.folder, k), _csv_text(self.columns, rows))
-        conv = {"float": float, "int": int, "bool": bool, "str": str}
-        self.written[k] = [{c: conv[t](r[c]) for c, t in self.columns} for r in rows]
+    def write(self, k: int, chunk: tuple) -> None:
+        """Chunk k (what chunk_task returns: its CSV text and its rows' values) into its file
+        (atomically), its rows kept in memory too, as the file reads back."""
+        text, values = chunk
+        _write_atomic(_chunk_path(self.folder, k), text)
+        names = [c for c, _ in self.columns]
+        self.written[k] = [dict(zip(names, v)) for v in values]
 
     def results(self) -> "StudyResults":
         """Every chunk there: those written in this run from memory, the others read from their files."""
@@ -301,6 +303,16 @@ class _Progress:
             print(("\r" if self.tty else "") + self.text(), end=end, file=self.stream, flush=True)
 
 
+def chunk_task(study, start: int, end: int, evaluate, columns: list) -> tuple:
+    """One chunk's work, where it runs (a Dask worker, or this process): the rows of designs
+    start..end-1 (evaluate_chunk) as (their CSV text with the header, their values per row in
+    column order, as the text reads back): the formatting is done in parallel by the workers, and
+    what travels back is plain tuples."""
+    rows = evaluate_chunk(study, start, end, evaluate)
+    conv = {"float": float, "int": int, "bool": bool, "str": str}
+    return _csv_text(columns, rows), [tuple(conv[t](r[c]) for c, t in columns) for r in rows]
+
+
 # -- running --------------------------------------------------------------------------------------
 
 def _need_dask() -> None:
@@ -332,12 +344,14 @@ WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
 
 def local_cluster(workers: int):
     """A dask.distributed LocalCluster of `workers` processes of one thread each, their native
-    thread pools at one thread (WORKER_ENV), no dashboard."""
+    thread pools at one thread (WORKER_ENV), no dashboard and no profiler."""
     import dask
     from dask.distributed import LocalCluster
 
     env = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **WORKER_ENV}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": env}):
+    # no statistical profiler in the workers (a thread sampling the task's stack every 10 ms, for a
+    # dashboard this cluster does not serve)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env, "distributed.worker.profile.enabled": False}):
         return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
 
@@ -384,7 +398,7 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
     failed = []
     if serial:
         for k, a, b in todo:
-            folder.write(k, evaluate_chunk(study, a, b, evaluate))
+            folder.write(k, chunk_task(study, a, b, evaluate, folder.columns))
             bar.add(b - a)
     else:
         failed = _run_dask(study, folder, todo, bar, evaluate, *_client(workers, scheduler, client))
@@ -408,16 +422,16 @@ def _run_dask(study, folder: _Folder, todo: list, bar: _Progress, evaluate, clie
     # one run's keys: a chunk of this study, never a result a previous run left on the cluster
     tag = f"scara-sym-study-{study.text_sha256[:12]}-{uuid.uuid4().hex[:8]}"
     try:
-        futures = {client.submit(evaluate_chunk, study, a, b, evaluate, key=f"{tag}-chunk-{k}"):
+        futures = {client.submit(chunk_task, study, a, b, evaluate, folder.columns, key=f"{tag}-chunk-{k}"):
                    (k, a, b) for k, a, b in todo}
         for fut in as_completed(futures):
             k, a, b = futures.pop(fut)
             try:
-                rows = fut.result()
+                chunk = fut.result()
             except Exception as e:  # noqa: BLE001 - the chunk stays unwritten; the others go on
                 failed.append((k, " ".join(f"{type(e).__name__}: {e}".split())[:300]))
                 continue
-            folder.write(k, rows)
+            folder.write(k, chunk)
             fut.release()
             bar.add(b - a)
     except BaseException:
