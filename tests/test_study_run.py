@@ -294,15 +294,15 @@ def test_plot_pareto(serial, tmp_path):
         plot_pareto(serial, "nope", "motors_price", tmp_path / "q.png")
 
 
-def test_bench_study_serial_figures():
+def test_bench_sweep_serial_figures():
     """The benchmark's serial part on a small study (the Dask part is what test_two_workers... checks)."""
-    from scara_sym.study.bench import bench_study
+    from scara_sym.study.bench import bench_sweep
 
     lines = []
-    figures = bench_study(designs=96, chunk=48, dask=False, out=lines.append)
+    figures = bench_sweep(designs=96, chunk=48, dask=False, out=lines.append)
     assert figures["serial"]["designs_per_second"] > 0 and 0 < figures["design_seconds"] < figures["serial"]["seconds"]
     assert figures["row_bytes"] > 100 and figures["columns"] > 20
-    assert lines[0].startswith("bench-study: 96 designs") and any("serial:" in x for x in lines)
+    assert lines[0].startswith("bench-sweep: 96 designs") and any("serial:" in x for x in lines)
 
 
 def test_the_serial_path_needs_no_dask(tmp_path):
