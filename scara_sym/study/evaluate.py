@@ -14,8 +14,11 @@ Per design:
             link (Robot.with_payload, once per distinct payload and last link);
   spec      RobotSpec.with_params(p) (the robot file's rules: an invalid design is a row with status
             "invalid"), the catalogue motors' peak_torque and max_speed put in;
-  cycle     scara_sym.optimize.pick_and_place_cycle on the Robot with p, under the design's motor
-            limits, then sized (scara_sym.sizing.size_motors) along the optimal motion;
+  cycle     the task's CycleProblem (scara_sym.optimize.cycle_problem: the cycle's two NLPs built
+            once per process, the varied entries of p a CasADi parameter) solved for p under the
+            design's motor limits (a fresh pick_and_place_cycle on the Robot with p where the
+            problem cannot serve: Coulomb friction), then sized (scara_sym.sizing.size_motors)
+            along the optimal motion;
   trajectory  size_motors along the given joint or Cartesian path, tau from the parametric inverse
             dynamics with p;
   workspace the fraction of the work area's grid points the robot reaches (Robot.reachable).
