@@ -284,14 +284,18 @@ def cycle_points(robot, place, yaw, up, across, direction, overshoot, N, limits,
     return place, d, pts, qp, lim, N
 
 
-def cycle_phases(robot, pts, qp, lim, N, up, overshoot, idf, fname):
-    """The two halves' phases: [(src, dst, [Phase up, across, down]), ...] (pick_and_place_cycle)."""
-    n = robot.n
-    z = pts["A"][2]
-    moving = np.zeros(n, dtype=bool)
+def moving_joints(qp) -> np.ndarray:
+    """Which joints move between the cycle's points (q_points): (n,) bools."""
+    moving = np.zeros(len(qp["A"]), dtype=bool)
     for a, b in (("A", "A_top"), ("A_top", "B_top"), ("B_top", "B")):
         moving |= qp[a] != qp[b]
-    check_bounded(robot, lim, moving, fname)
+    return moving
+
+
+def cycle_phases(robot, pts, qp, lim, N, up, overshoot, idf, fname):
+    """The two halves' phases: [(src, dst, [Phase up, across, down]), ...] (pick_and_place_cycle)."""
+    z = pts["A"][2]
+    check_bounded(robot, lim, moving_joints(qp), fname)
     z_top = z + up
     plans = []
     for src, dst in (("A", "B"), ("B", "A")):

@@ -28,7 +28,7 @@ import numpy as np
 from .. import plant
 from ..errors import InputError
 from .checks import check_rest
-from .cycle import TUTORIAL_PLACE, PickAndPlaceCycle, cycle_phases, cycle_points
+from .cycle import TUTORIAL_PLACE, PickAndPlaceCycle, cycle_phases, cycle_points, moving_joints
 from .optimal import finish
 from .problem import Limits, Problem, check_bounded
 from .transcription import SUCCESS, solver_options, transcribe
@@ -185,10 +185,7 @@ class CycleProblem:
         for name in ("A", "B"):
             check_rest(self.robot, lim, self.qp[name], f"the {'pick' if name == 'A' else 'place'} point {name}", idf,
                        fname)
-        moving = np.zeros(self.robot.n, dtype=bool)
-        for a, b in (("A", "A_top"), ("A_top", "B_top"), ("B_top", "B")):
-            moving |= self.qp[a] != self.qp[b]
-        check_bounded(self.robot, lim, moving, fname)
+        check_bounded(self.robot, lim, moving_joints(self.qp), fname)
         halves = []
         for half in self.halves:
             r = half.solve(c, lim, self.warm)
