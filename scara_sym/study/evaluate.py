@@ -442,6 +442,10 @@ def evaluate_chunk(study, start: int, end: int, evaluate=None) -> list:
 
     ctx = context(study)
     ctx.new_chunk()
+    if ctx.reuse_cycles:  # built on the process's first chunk, outside the designs' own time
+        for task in study.tasks:
+            if task.type == "cycle":
+                ctx.cycle_problem(task)
     fn = evaluate or evaluate_design
     blank = {"float": math.nan, "str": "", "bool": False}
     defaults = {name: blank[kind] for name, kind in output_columns(study)}
