@@ -217,7 +217,7 @@ def test_sweep_names_are_the_study_commands(tmp_path, monkeypatch):
 
     parser = cli.build_parser()
     assert parser.parse_args(["sweep", "s.toml", "-o", "o"]).func is parser.parse_args(["study", "s.toml", "-o", "o"]).func
-    assert cli.PASS_THROUGH["bench-sweep"] == cli.PASS_THROUGH["bench-study"]
+    assert cli.PASS_THROUGH["bench-sweep"][0] == cli.PASS_THROUGH["bench-study"][0] == "study.bench"
     path = tmp_path / "small.toml"  # 96 designs of the bench's study, one chunk
     path.write_text(set_values(shipped_studies()["bench_sizing"].read_text(encoding="utf-8"),
                                {"study.chunk": 96, "sample.size": 1}), encoding="utf-8")
