@@ -61,3 +61,16 @@ def test_coulomb_friction_is_refused():
     base = scara_sym.load(backend="interpreted")
     with pytest.raises(InputError, match="Coulomb"):
         CycleProblem(base.with_params(Tc_pos_1=0.05, Tc_neg_1=-0.05), N=N)
+
+
+def test_a_geometry_entry_is_refused():
+    """An entry the tool's position depends on (a link length, once geometry is a parameter) or a
+    stroke limit cannot be varied in a problem built once (the cycle's points are the build's);
+    entries of the dynamics only (gravity, masses, the motors) can."""
+    base = scara_sym.load(backend="interpreted")
+    names = list(base.param_names)
+    CycleProblem(base, N=N, varying=[names.index(x) for x in ("gz", "m_2", "B_1", "Tc_pos_2")])  # accepted
+    geometry = [k for k, x in enumerate(names) if x.startswith(("a_", "d_", "qmin_", "qmax_"))]
+    for k in geometry[:2]:  # once the geometry is in the parameter vector (issue 16's first part)
+        with pytest.raises(InputError, match=names[k]):
+            CycleProblem(base, N=N, varying=[k])

@@ -57,6 +57,19 @@ def _reduced(robot, varying):
     return fd, idf, ca.Function("constants", [v], [ca.vertcat(v, *parametric)])
 
 
+def _geometry(robot, varying) -> list:
+    """The names of the entries `varying` that move the tool (the parametric fk depends on them)
+    or set a joint's stroke (qmin_i, qmax_i): what a problem built once cannot follow."""
+    import re
+
+    fk = robot.parametric_functions["fk"]
+    q, p = ca.SX.sym("q", robot.n), ca.SX.sym("p", len(robot.params))
+    T = fk(q, p)
+    names = list(robot.param_names)
+    return [names[i] for i in varying
+            if re.fullmatch(r"q(min|max)_\d+", names[i]) or ca.depends_on(T, p[int(i)])]
+
+
 def _folded(f, p, name: str) -> ca.Function:
     """f (a, b, c, p) -> out with p fixed to the numbers p: (a, b, c) -> out (an MX wrapper)."""
     args = [ca.MX.sym(f.name_in(i), f.size_in(i)) for i in range(3)]
@@ -143,6 +156,10 @@ class CycleProblem:
         self.varying = np.arange(m) if varying is None else np.unique(np.asarray(varying, dtype=int))
         if self.varying.size == 0 or self.varying.min() < 0 or self.varying.max() >= m:
             raise InputError(f"{fname}: varying must index the parameter vector (0..{m - 1}), got {varying!r}")
+        shape = _geometry(robot, self.varying)
+        if shape:
+            raise InputError(f"{fname}: {', '.join(shape)} set the geometry or the stroke (the cycle's points and joint "
+                             f"vectors are the build's): build one problem per geometry")
         self.fd_c, self.idf_c, self.c_of = _reduced(robot, list(self.varying))
         idf = robot.functions["inverse_dynamics"]
         self.place, self.d, self.pts, self.qp, self.lim, self.N = cycle_points(
