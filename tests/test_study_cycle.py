@@ -53,8 +53,12 @@ def test_a_parameter_not_built_to_vary_is_refused(setup):
     p[names.index("m_3")] *= 1.1
     with pytest.raises(InputError, match="m_3"):
         problem.solve(p)
-    with pytest.raises(InputError, match="63|finite"):
+    with pytest.raises(InputError, match="finite"):
         problem.solve(p[:-1])
+    q = np.array(base.params, dtype=float)
+    q[names.index("Tc_pos_1")] = 0.1
+    with pytest.raises(InputError, match="Tc_pos_1"):
+        CycleProblem(base, N=N, varying=[names.index("Tc_pos_1")]).solve(q)
 
 
 def test_coulomb_friction_is_refused():

@@ -193,6 +193,10 @@ class CycleProblem:
             k = fixed[np.flatnonzero(p[fixed] != self.p0[fixed])[0]]
             raise InputError(f"{fname}: {self.robot.param_names[k]} = {p[k]!r} differs from the build's {self.p0[k]!r}, "
                              f"and is not among the entries the problem was built to vary")
+        tc = [k for k, name in enumerate(self.robot.param_names) if name.startswith("Tc_") and p[k] != 0]
+        if tc:
+            raise InputError(f"{fname}: {self.robot.param_names[tc[0]]} = {p[tc[0]]!r}: Coulomb friction's smoothing "
+                             f"width depends on the design; solve such robots with pick_and_place_cycle")
         lim = Limits.of(self.robot, limits, fname)
         if not np.array_equal(lim.position, self.lim.position):
             raise InputError(f"{fname}: the position limits differ from the build's (the points' joint vectors "

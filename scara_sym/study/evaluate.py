@@ -149,6 +149,8 @@ class Context:
             from ..optimize.cycle_problem import CycleProblem
 
             try:
+                if any(self.robot.param_names[k].startswith("Tc_") for k in self.varying()):
+                    raise _NoReuse  # the catalogue gives Coulomb friction: its smoothing depends on the design
                 inputs = self.space[0]
                 spec, _ = self.spec(self.params(inputs), inputs, 0)
                 kw = {"direction": task.get("direction")} if task.get("direction") is not None else {}
@@ -156,7 +158,7 @@ class Context:
                     self.robot, place=task.get("place"), yaw=task.get("yaw"), up=task.get("up"),
                     across=task.get("across"), N=task.get("N"), limits=_limits(spec), max_iter=task.get("max_iter"),
                     varying=self.varying(), **kw)
-            except ScaraSymError:
+            except (ScaraSymError, _NoReuse):
                 self.cycles[task.name] = None
         return self.cycles[task.name]
 
@@ -239,6 +241,10 @@ class Context:
                     j.motor, peak_torque=m.peak_torque, max_speed=m.max_speed))
                 rated[c.joint] = m.rated_torque
         return dataclasses.replace(spec, joints=tuple(joints)), rated
+
+
+class _NoReuse(Exception):
+    """A cycle task the CycleProblem cannot serve (each design is solved fresh)."""
 
 
 _CONTEXTS: dict = {}
