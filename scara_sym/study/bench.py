@@ -85,7 +85,7 @@ def bench_sweep(designs: int = 4000, chunk: int = 200, workers=(1, 2), cycles: i
     """Run the measurements; returns the figures (also printed through `out`)."""
     from .evaluate import context
 
-    tmp = Path(tempfile.mkdtemp(prefix="scara-sym-bench-study-"))
+    tmp = Path(tempfile.mkdtemp(prefix="scara-sym-bench-sweep-"))
     figures: dict = {}
     try:
         st = _study(tmp, designs, chunk)

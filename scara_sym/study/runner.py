@@ -40,6 +40,7 @@ from .reader import Study, read_study
 
 __all__ = ["run", "StudyResults", "read_results", "columns_of", "local_cluster", "chunk_task", "CHUNKS", "WRITTEN_BY", "WORKER_ENV"]
 
+#: the mark of a results folder in its study.json (the command's first name: folders written before keep resuming)
 WRITTEN_BY = "scara-sym study"
 CHUNKS = "chunks"
 
