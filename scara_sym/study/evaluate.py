@@ -181,7 +181,7 @@ class Context:
                 out.add(idx[f"G_{j}"])
         if any(v.name == "payload" for v in st.variables):
             p = np.array(self.robot.params)
-            k = len(p) - 3 - 15
+            k = idx[f"m_{self.robot.n}"]  # the last link's block: m, r, I come first
             for mass in (1.0, 2.0):
                 merged = np.array(self.robot.with_payload(mass, st.payload_com, st.payload_inertia).params)
                 out |= {k + i for i in np.flatnonzero(merged[k:k + 10] != p[k:k + 10])}
