@@ -78,3 +78,40 @@ def test_a_geometry_entry_is_refused():
     for k in geometry[:2]:  # once the geometry is in the parameter vector (issue 16's first part)
         with pytest.raises(InputError, match=names[k]):
             CycleProblem(base, N=N, varying=[k])
+
+
+def test_a_chunks_cycle_rows_do_not_depend_on_what_ran_before():
+    """The warm start is forgotten at each chunk: chunk 1 gives the same rows (bit for bit) run
+    first or after chunk 0 in the same process, so serial, Dask and resumed runs agree."""
+    from scara_sym.study import evaluate_chunk, parse_study
+
+    text = """
+[study]
+name = "warm"
+robot = "scara_tutorial"
+chunk = 2
+[[motor]]
+name = "S"
+Jm = 3.7e-5
+rated_torque = 1.27
+peak_torque = 3.82
+max_speed = 628.0
+[[joint]]
+name = "q1"
+motors = ["S"]
+gears = [50.0, 60.0, 80.0, 100.0]
+[[task]]
+name = "cycle"
+type = "cycle"
+N = [3, 8, 3]
+max_iter = 300
+"""
+    st = parse_study(text, source="<warm>")
+
+    def strip(rows):  # the values as text: nan equal to nan
+        return [{k: repr(v) for k, v in r.items() if k != "seconds"} for r in rows]
+
+    first = strip(evaluate_chunk(st, 2, 4))
+    evaluate_chunk(st, 0, 2)
+    again = strip(evaluate_chunk(st, 2, 4))
+    assert first == again and all(float(r["cycle.cycle_time"]) > 0 for r in first)
