@@ -553,22 +553,28 @@ def _dist_version(dist: str) -> str:
         return "-"
 
 
+def fingerprint_sources() -> list[Path]:
+    """The source files whose content enters toolkit_fingerprint: derive/*.py and every runtime module
+    the derivation reads (tests/test_architecture.py checks that derive/'s imports are all here)."""
+    from . import derive as derive_pkg
+
+    here = Path(__file__).resolve().parent
+    model = ("spec.py", "spec_rules.py", "geometry_params.py", "errors.py", "version.py", "spec_frames.py")
+    return [*sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")), *(here / f for f in model),
+            *sorted((here / "urdf").glob("*.py"))]
+
+
 def toolkit_fingerprint() -> str:
     """sha256 of what decides the generated code besides the robot file: scara-sym's version, the
     source of its derivation (derive/*.py) and of the model it reads (scara_sym/spec.py, errors.py,
     version.py), the sympy and casadi versions, the Python version. A cached derivation made by
     another toolkit is never loaded: it has another key."""
-    from . import derive as derive_pkg
     from .version import VERSION
 
     h = hashlib.sha256()
     versions = [f"{dist} {_dist_version(dist)}" for dist in ("sympy", "casadi")]
     h.update("\n".join([f"scara-sym {VERSION}", *versions, sys.version.split()[0]]).encode())
-    here = Path(__file__).resolve().parent
-    sources = [*sorted(Path(derive_pkg.__file__).resolve().parent.glob("*.py")),
-               *(here / f for f in ("spec.py", "errors.py", "version.py", "spec_frames.py")),
-               *sorted((here / "urdf").glob("*.py"))]
-    for f in sources:
+    for f in fingerprint_sources():
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return h.hexdigest()
 

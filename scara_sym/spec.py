@@ -25,23 +25,20 @@ import tomllib
 import warnings
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
 from .errors import RobotFileError, RobotFileWarning
 from . import geometry_params
+from .spec_rules import (  # noqa: F401 (re-exported: the model's names and rules)
+    ANGLE_MAX, ANGLE_WARN, GEAR_MAX, GEAR_MIN, GLOBAL_PARAMS, GRAVITY_MAX, INERTIA_MAX, LENGTH_MAX,
+    LINK_PARAMS, MASS_MAX, PARAM_RULES, Rule, SPEED_MAX, STANDARD_PARAMS, TORQUE_MAX, TRIANGLE_RTOL,
+    VISCOUS_MAX, angle_rule, at_most_rule, gravity_rule, inertia_problem, length_rule,
+    non_negative_rule, param_problem, positive_rule, reflected_problem)
 
 IDENTITY4 = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0), (0.0, 0.0, 0.0, 1.0))
 
-#: the order of one joint's dynamic parameters in the parameter vector p
-LINK_PARAMS = ("m", "rx", "ry", "rz", "Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz", "Jm", "G", "B", "Tc_pos", "Tc_neg")
-#: one joint's block of the standard (identification) parameters pi, in order, all at the link side:
-#: m, m c, the inertia about the link frame's origin, G^2 Jm, G^2 B, Coulomb Fc and offset Fo
-#: (scara_sym.parameters; derive/regressor.py writes the regressor's columns in this order)
-STANDARD_PARAMS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz", "Ia", "Fv", "Fc", "Fo")
-#: parameters after the joints' blocks
-GLOBAL_PARAMS = ("gx", "gy", "gz")
 
 
 @dataclass(frozen=True)
@@ -213,7 +210,7 @@ class RobotSpec:
             if problem:
                 raise RobotFileError(f"{context}: {name} = {v:.10g} {problem} ({what})")
         new = dict(zip(names[n_dyn:], p[n_dyn:]))
-        if problem := geometry_params.problem(self.joints, old, new, _length):
+        if problem := geometry_params.problem(self.joints, old, new, length_rule):
             raise RobotFileError(f"{context}: {problem}")
         joints = []
         for i, j in enumerate(self.joints):
@@ -237,173 +234,6 @@ class RobotSpec:
         """The same robot with rotor inertia and friction removed (rigid-body only)."""
         joints = tuple(replace(j, motor=replace(j.motor, Jm=0.0, B=0.0, Tc=(0.0, 0.0))) for j in self.joints)
         return replace(self, joints=joints)
-
-
-# ---------------------------------------------------------------------------------------------
-# the rules: one set, applied by the file reader (parse_robot) and by RobotSpec.with_params (so by
-# Robot.with_params and Robot.with_payload too)
-
-#: Bounds on magnitudes (SI units), far beyond any real serial robot and small enough that the
-#: derivation's products (m a^2, G^2 Jm, m g a, their sums over the chain) stay many orders of
-#: magnitude inside the float64 range (1e308): a value beyond them is a typo or a unit mistake.
-LENGTH_MAX = 1e3  # m: a, d, a prismatic joint's offset and qlim, com, base and tool translations
-ANGLE_MAX = 1e4  # rad: alpha, theta, a revolute joint's offset and qlim (beyond 2 pi already warns)
-MASS_MAX = 1e6  # kg
-INERTIA_MAX = 1e6  # kg m^2: each entry of a link's inertia tensor, and the rotor inertia Jm
-GEAR_MIN = 1e-6  # |G| >= GEAR_MIN (and G != 0)
-GEAR_MAX = 1e6  # |G| <= GEAR_MAX
-VISCOUS_MAX = 1e6  # N m s/rad: B
-TORQUE_MAX = 1e6  # N m: Coulomb friction Tc, peak_torque
-SPEED_MAX = 1e6  # rad/s: max_speed
-GRAVITY_MAX = 1e3  # m/s^2, each component of gravity (about 100 g)
-#: relative tolerance of the triangle inequality of the principal moments (I3 <= (I1 + I2) (1 + rtol))
-TRIANGLE_RTOL = 1e-9
-#: an angle beyond this (2 pi, with room for round-off) is probably in degrees: a RobotFileWarning
-ANGLE_WARN = 2 * math.pi * (1 + 1e-9)
-
-Rule = Callable[[float], "str | None"]
-
-
-def _e(x: float) -> str:
-    """1e6 -> '1e6', 1e-6 -> '1e-6'."""
-    return f"{x:.0e}".replace("e+0", "e").replace("e-0", "e-").replace("e+", "e")
-
-
-def _at_most(bound: float, unit: str) -> Rule:
-    def rule(v: float) -> str | None:
-        return None if abs(v) <= bound else f"must be at most {_e(bound)} {unit} in magnitude"
-    return rule
-
-
-def _non_negative(bound: float, unit: str) -> Rule:
-    def rule(v: float) -> str | None:
-        return "must be >= 0" if v < 0 else _at_most(bound, unit)(v)
-    return rule
-
-
-def _positive(bound: float, unit: str) -> Rule:
-    def rule(v: float) -> str | None:
-        return f"must be > 0 {unit}" if not v > 0 else _at_most(bound, unit)(v)
-    return rule
-
-
-def _gear(v: float) -> str | None:
-    if v == 0:
-        return "the gear ratio must not be zero (use 1 for a direct drive)"
-    if abs(v) < GEAR_MIN:
-        return f"the gear ratio must be at least {_e(GEAR_MIN)} in magnitude"
-    return None if abs(v) <= GEAR_MAX else f"the gear ratio must be at most {_e(GEAR_MAX)} in magnitude"
-
-
-_TC_SIGNS = "(Tc = [Tc_pos >= 0, Tc_neg <= 0]: the friction torque for positive and negative velocity, the toolbox's signs)"
-
-
-def _tc_pos(v: float) -> str | None:
-    return f"must be >= 0 {_TC_SIGNS}" if v < 0 else _at_most(TORQUE_MAX, "N m")(v)
-
-
-def _tc_neg(v: float) -> str | None:
-    return f"must be <= 0 {_TC_SIGNS}" if v > 0 else _at_most(TORQUE_MAX, "N m")(v)
-
-
-_length = _at_most(LENGTH_MAX, "m")
-_angle = _at_most(ANGLE_MAX, "rad")
-_inertia_entry = _at_most(INERTIA_MAX, "kg m^2")
-_gravity = _at_most(GRAVITY_MAX, "m/s^2")
-
-#: parameter-vector name (LINK_PARAMS, GLOBAL_PARAMS) -> (what it is, for messages; its rule: the
-#: value -> None when allowed, else what is wrong). The file reader checks the same fields with them.
-PARAM_RULES: dict[str, tuple[str, Rule]] = {
-    "m": ("mass of link {i}", _positive(MASS_MAX, "kg")),
-    "rx": ("centre of mass x of link {i}", _length),
-    "ry": ("centre of mass y of link {i}", _length),
-    "rz": ("centre of mass z of link {i}", _length),
-    **{x: (f"inertia {x} of link {{i}}", _inertia_entry) for x in ("Ixx", "Iyy", "Izz", "Ixy", "Iyz", "Ixz")},
-    "Jm": ("rotor inertia of joint {i}", _non_negative(INERTIA_MAX, "kg m^2")),
-    "G": ("gear ratio of joint {i}", _gear),
-    "B": ("viscous friction of joint {i}", _non_negative(VISCOUS_MAX, "N m s/rad")),
-    "Tc_pos": ("Coulomb friction for positive velocity of joint {i}", _tc_pos),
-    "Tc_neg": ("Coulomb friction for negative velocity of joint {i}", _tc_neg),
-    "gx": ("gravity x", _gravity),
-    "gy": ("gravity y", _gravity),
-    "gz": ("gravity z", _gravity),
-    # the geometry (geometry_params.problem adds: a length keeps its sign, qmin < qmax, prismatic limits)
-    **{x: (f"length {x} of the {'D-H table' if x in 'ad' else 'joint frames'}{{i}}", _length) for x in "adxyz"},
-    "qmin": ("lower limit of joint {i}", _angle), "qmax": ("upper limit of joint {i}", _angle),
-}
-assert set(PARAM_RULES) == {*LINK_PARAMS, *GLOBAL_PARAMS, *geometry_params.LENGTH_KINDS, *geometry_params.LIMIT_KINDS}
-
-
-def param_problem(name: str, value: float) -> str | None:
-    """What is wrong with `value` for the parameter `name` (a LINK_PARAMS or GLOBAL_PARAMS name), or None."""
-    return PARAM_RULES[name][1](value)
-
-
-#: the motor's terms as the joint sees them (what enters M, F): parameter -> (the product, its bound, unit, name)
-_REFLECTED = {
-    "Jm": (lambda b: b["G"] ** 2 * b["Jm"], INERTIA_MAX, "kg m^2", "rotor inertia at the joint, G^2 Jm"),
-    "B": (lambda b: b["G"] ** 2 * b["B"], VISCOUS_MAX, "N m s/rad", "viscous friction at the joint, G^2 B"),
-    "Tc_pos": (lambda b: abs(b["G"]) * b["Tc_pos"], TORQUE_MAX, "N m", "Coulomb friction at the joint, |G| Tc_pos"),
-    "Tc_neg": (lambda b: -abs(b["G"]) * b["Tc_neg"], TORQUE_MAX, "N m", "Coulomb friction at the joint, |G| |Tc_neg|"),
-}
-
-
-def reflected_problem(block: dict) -> tuple[str, str] | None:
-    """(parameter, what is wrong) when a motor term as the joint sees it (G^2 Jm, G^2 B, |G| Tc) exceeds the
-    bound of that quantity (INERTIA_MAX, VISCOUS_MAX, TORQUE_MAX), else None. `block`: LINK_PARAMS name ->
-    value, each already within its own bounds (so no product overflows). A motor term many orders of
-    magnitude above the links' makes M and tau so ill-conditioned that forward dynamics loses its digits."""
-    for name, (product, bound, unit, what) in _REFLECTED.items():
-        v = product(block)
-        if v > bound:
-            return name, (f"the {what} = {v:.6g} {unit} must be at most {_e(bound)} {unit} "
-                          f"(G = {block['G']:.10g}, {name} = {block[name]:.10g})")
-    return None
-
-
-def _moments(values) -> str:
-    return "[" + ", ".join(f"{x:.6g}" for x in values) + "]"
-
-
-def inertia_problem(inertia, point_mass_ok: bool = False) -> str | None:
-    """Why the inertia tensor [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] (about the centre of mass) is one no rigid
-    body has, or None. The rules: positive definite (positive semi-definite when `point_mass_ok`: a point
-    mass has zero inertia), and its principal moments I1 <= I2 <= I3 (the eigenvalues) satisfy the
-    triangle inequality I3 <= I1 + I2 (relative tolerance TRIANGLE_RTOL), as for every rigid body
-    (I1 + I2 - I3 = 2 * integral of the squared distance along the third principal axis >= 0)."""
-    Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (float(x) for x in inertia)
-    T = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
-    if not np.all(np.isfinite(T)):
-        return "has entries that are not finite"
-    scale = float(np.abs(T).max())
-    S = T / scale if scale > 0 else T  # entries of magnitude <= 1: neither the minors nor eigvalsh under/overflow
-    moments = np.linalg.eigvalsh(S) * scale
-    if point_mass_ok:
-        if moments[0] < -1e-12 * scale:
-            return (f"is not positive semi-definite (not positive definite, and not zero as a point mass's): its "
-                    f"smallest principal moment is {moments[0]:.6g} kg m^2 (principal moments {_moments(moments)})")
-    else:
-        minors = (S[0, 0], S[0, 0] * S[1, 1] - S[0, 1] ** 2, float(np.linalg.det(S)))
-        for k, m in enumerate(minors, start=1):
-            if not m > 0:
-                return (f"is not positive definite: its leading {k}x{k} minor is {m * scale ** k:.6g} (must be > 0); "
-                        f"its principal moments are {_moments(moments)} kg m^2; the order is [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]")
-    if Ixy == Iyz == Ixz == 0.0:
-        # diagonal: the principal axes are the frame's, so the rule can name them
-        diag, names = (Ixx, Iyy, Izz), ("Ixx", "Iyy", "Izz")
-        r = max(range(3), key=lambda i: diag[i])
-        p, q = (r + 1) % 3, (r + 2) % 3
-        if diag[r] > (diag[p] + diag[q]) * (1 + TRIANGLE_RTOL):
-            return (f"breaks the triangle inequality {names[p]} + {names[q]} >= {names[r]}: {diag[p]:g} + {diag[q]:g} = "
-                    f"{diag[p] + diag[q]:g} < {diag[r]:g} (short by {diag[r] - diag[p] - diag[q]:.3g} kg m^2); no rigid "
-                    f"body has such principal moments")
-        return None
-    I1, I2, I3 = (float(x) for x in moments)
-    if I3 > (I1 + I2) * (1 + TRIANGLE_RTOL):
-        return (f"has principal moments (eigenvalues) {_moments(moments)} kg m^2 that break the triangle inequality "
-                f"I1 + I2 >= I3: {I1:.6g} + {I2:.6g} = {I1 + I2:.6g} < {I3:.6g}, the largest principal moment exceeds the "
-                f"sum of the other two by {I3 - I1 - I2:.3g} kg m^2; no rigid body has such an inertia")
-    return None
 
 
 def check_inertia(rd: "TableReader", where: str, inertia: tuple[float, ...]) -> None:
@@ -484,7 +314,7 @@ class TableReader:
 
     def angle(self, where: str, v: float, multi_turn: bool = False) -> float:
         """A hard bound (ANGLE_MAX) and, beyond 2 pi, a RobotFileWarning: probably degrees."""
-        self.check(where, _angle, v)
+        self.check(where, angle_rule, v)
         if abs(v) > ANGLE_WARN:
             extra = "; a multi-turn joint may need it: then ignore this warning" if multi_turn else ""
             self.warnings.append(f"{self.source}: {where} = {v:g}: angles in a robot file are in radians and "
@@ -545,7 +375,7 @@ class TableReader:
         if rows[3] != (0.0, 0.0, 0.0, 1.0):
             raise self.fail(f"{key}[3]", f"the last row of a homogeneous matrix must be [0, 0, 0, 1], got {list(rows[3])}")
         for i in range(3):
-            self.check(f"{key}[{i}][3]", _length, rows[i][3])  # the translation
+            self.check(f"{key}[{i}][3]", length_rule, rows[i][3])  # the translation
         R = [r[:3] for r in rows[:3]]
         worst = 0.0
         for i in range(3):
@@ -645,7 +475,7 @@ def _frame(rd: "TableReader", jt: dict, where: str) -> "Frame":
     rd.keys(origin, {"xyz", "rpy"}, f"{where}.origin", "origin")
     xyz = rd.vector(origin, "xyz", f"{where}.origin", 3, default=(0.0, 0.0, 0.0))
     for k, x in enumerate(xyz):
-        rd.check(f"{where}.origin.xyz[{k}]", _length, x, list(xyz))
+        rd.check(f"{where}.origin.xyz[{k}]", length_rule, x, list(xyz))
     rpy = rd.vector(origin, "rpy", f"{where}.origin", 3, default=(0.0, 0.0, 0.0))
     for k, x in enumerate(rpy):
         rd.angle(f"{where}.origin.rpy[{k}]", x)
@@ -691,7 +521,7 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
     given = rd.string(doc, "convention", "top level", default="", choices=("modified", "standard", "frames"))
     gravity = rd.vector(doc, "gravity", "top level", 3, default=(0.0, 0.0, -9.81))
     for k, g in enumerate(gravity):
-        rd.check(f"top level.gravity[{k}]", _gravity, g, list(gravity))
+        rd.check(f"top level.gravity[{k}]", gravity_rule, g, list(gravity))
     base = rd.transform(doc, "base")
     tool = rd.transform(doc, "tool")
     description = rd.string(doc, "description", "top level", default="")
@@ -733,17 +563,17 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
                                                  f"got {variable} = {jt[variable]!r}; put a constant part in 'offset'")
         else:
             alpha = rd.angle(f"{where}.alpha", rd.number(jt, "alpha", where))
-            a = rd.check(f"{where}.a", _length, rd.number(jt, "a", where))
-            d = rd.check(f"{where}.d", _length, rd.number(jt, "d", where, default=0.0)) if revolute else 0.0
+            a = rd.check(f"{where}.a", length_rule, rd.number(jt, "a", where))
+            d = rd.check(f"{where}.d", length_rule, rd.number(jt, "d", where, default=0.0)) if revolute else 0.0
             theta = 0.0 if revolute else rd.angle(f"{where}.theta", rd.number(jt, "theta", where, default=0.0))
         offset = rd.number(jt, "offset", where, default=0.0)
-        offset = rd.angle(f"{where}.offset", offset) if revolute else rd.check(f"{where}.offset", _length, offset)
+        offset = rd.angle(f"{where}.offset", offset) if revolute else rd.check(f"{where}.offset", length_rule, offset)
         qlim = rd.vector(jt, "qlim", where, 2)
         for k, x in enumerate(qlim):
             if revolute:
                 rd.angle(f"{where}.qlim[{k}]", x, multi_turn=True)
             else:
-                rd.check(f"{where}.qlim[{k}]", _length, x, list(qlim))
+                rd.check(f"{where}.qlim[{k}]", length_rule, x, list(qlim))
         if not qlim[0] < qlim[1]:
             raise rd.fail(f"{where}.qlim", f"lower limit {qlim[0]:g} must be below upper limit {qlim[1]:g}")
         mass = rd.check(f"{where}.mass", PARAM_RULES["m"][1], rd.number(jt, "mass", where))
@@ -783,9 +613,9 @@ def parse_robot(text: str | bytes, source: str = "<string>") -> RobotSpec:
             peak = rd.number(mt, "peak_torque", mwhere) if "peak_torque" in mt else math.inf
             vmax = rd.number(mt, "max_speed", mwhere) if "max_speed" in mt else math.inf
             if "peak_torque" in mt:
-                rd.check(f"{mwhere}.peak_torque", _positive(TORQUE_MAX, "N m"), peak)
+                rd.check(f"{mwhere}.peak_torque", positive_rule(TORQUE_MAX, "N m"), peak)
             if "max_speed" in mt:
-                rd.check(f"{mwhere}.max_speed", _positive(SPEED_MAX, "rad/s"), vmax)
+                rd.check(f"{mwhere}.max_speed", positive_rule(SPEED_MAX, "rad/s"), vmax)
             motor = Motor(Jm=Jm, G=G, B=B, Tc=(Tc[0], Tc[1]), peak_torque=peak, max_speed=vmax)
         joints.append(Joint(name=jname, type=jtype, alpha=alpha, a=a, d=d, theta=theta, offset=offset,
                             qlim=(qlim[0], qlim[1]), mass=mass, com=(com[0], com[1], com[2]),

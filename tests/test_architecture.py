@@ -7,7 +7,7 @@ with x a submodule is an edge to that submodule. The rules:
 - no module imports a private name (a leading underscore, dunders included) of another project
   module; a package-private module (`_calls`) may be imported, its public names used;
 - the bottom layer: scara_sym.errors, scara_sym.version and scara_sym.geometry_params import nothing of
-  the project, scara_sym.spec only scara_sym.errors and scara_sym.geometry_params;
+  the project, scara_sym.spec_rules only scara_sym.geometry_params, scara_sym.spec only those;
 - derive/ imports only derive/ and the bottom layer; of the runtime only the entries in
   DERIVE_USERS import derive/ (derive on demand, the `derive` and `info` commands).
 
@@ -28,7 +28,8 @@ PACKAGES = {"scara_sym": "scara_sym", "derive": "scara_sym.derive"}
 OUTSIDE = ("scara_sym.generated",)
 
 BOTTOM = {"scara_sym.errors": set(), "scara_sym.version": set(), "scara_sym.geometry_params": set(),
-          "scara_sym.spec": {"scara_sym.errors", "scara_sym.geometry_params"}}
+          "scara_sym.spec_rules": {"scara_sym.geometry_params"},
+          "scara_sym.spec": {"scara_sym.errors", "scara_sym.geometry_params", "scara_sym.spec_rules"}}
 #: the runtime modules that may import derive/: robot derives a robot file on demand (its
 #: `_derive_cached`, the toolkit fingerprint over derive's sources); cli runs `scara-sym derive`
 DERIVE_USERS = {"scara_sym.robot", "scara_sym.cli"}
@@ -209,6 +210,24 @@ def test_derive_imports_only_itself_and_the_bottom_layer():
             down = {t for t in targets if t.startswith("scara_sym.derive")}
             assert not down, (f"{short(mod)} imports {sorted(map(short, down))}: only {sorted(map(short, DERIVE_USERS))} "
                               f"use derive/ (the derivation on demand and on the command line)")
+
+
+def test_the_toolkit_fingerprint_reads_every_source_the_derivation_imports():
+    """A cached derivation is keyed by robot.toolkit_fingerprint(): every runtime module derive/ imports
+    (transitively) must be among its sources, or a change there would load stale generated code."""
+    from scara_sym.robot import fingerprint_sources
+
+    edges, _ = import_graph()
+    modules = project_modules()
+    seen, todo = set(), [m for m in edges if m.startswith("scara_sym.derive")]
+    while todo:
+        m = todo.pop()
+        if m not in seen:
+            seen.add(m)
+            todo.extend(edges[m])
+    files = {p.resolve() for p in fingerprint_sources()}
+    missing = sorted(short(m) for m in seen if modules[m].resolve() not in files)
+    assert not missing, f"toolkit_fingerprint misses what derive/ reads: {missing}"
 
 
 def test_the_checks_catch_a_cycle_and_a_private_name():
