@@ -168,11 +168,13 @@ class _Chunked:
     kind = "compiled"
     TAIL_CALLS = 6
 
-    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes, entry=None):
+    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes, entry=None, kernel=None):
         """maps: [(K, compiled f.map(K)), (k, compiled f.map(k))] (the second optional), K > k;
-        entry: (address, memory) of f's C function for scara_sym.native, or None."""
+        entry: (address, memory) of f's C function for scara_sym.native, or None; kernel: the
+        address of f's batch kernel (scara_sym.batch_kernel) for scara_sym.native, or None."""
         self.single = single
         self.entry = entry
+        self.kernel = kernel
         maps = sorted(maps, key=lambda m: -m[0])
         self.sizes = [size for size, _ in maps]
         self.maps = [fm for _, fm in maps]
@@ -332,7 +334,7 @@ class FastFunction:
         if built is None:
             self._use(_Interpreted(self._rm))
         else:
-            self._use(_Chunked(built.single, built.maps, self.in_sizes, self._eng_sizes, built.entry))
+            self._use(_Chunked(built.single, built.maps, self.in_sizes, self._eng_sizes, built.entry, built.kernel))
 
     def _use_interpreter(self) -> None:
         """Evaluate with the SX virtual machine from now on (the compiled backend failed)."""
@@ -360,7 +362,8 @@ class FastFunction:
         single = engine.single
         address, mem = engine.entry
         return make(address, mem, self.in_sizes, self.shapes,
-                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)))
+                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)),
+                    engine.kernel or 0)
 
     def _first_call(self, *args):
         self._materialise()

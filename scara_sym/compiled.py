@@ -74,6 +74,7 @@ from typing import NamedTuple
 
 import casadi as ca
 
+from .batch_kernel import kernel_name, kernel_source
 from .errors import InputError, ScaraSymError
 
 __all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "CacheWarning", "Compiler",
@@ -303,10 +304,11 @@ def _static_helpers(source: str) -> str:
 
 
 class Built(NamedTuple):
-    """What `build` gives for a Function f: the compiled f and maps, and f's C entry point."""
+    """What `build` gives for a Function f: the compiled f and maps, f's C entry point and its batch kernel."""
     single: ca.Function              # f, compiled (casadi.external)
     maps: list                       # [(K, compiled f.map(K)), ...], K decreasing
     entry: tuple[int, int] | None    # (address of f's C function, its memory) for scara_sym.native, or None
+    kernel: int | None = None        # address of f's batch kernel (scara_sym.batch_kernel) for scara_sym.native, or None
 
 
 def _cached_library(source: str, folder: Path, key: str, compiler: Compiler, name: str, load, extra=()):
@@ -350,6 +352,9 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     for fm in mapped:
         cg.add(fm)
     source = _static_helpers(cg.dump())
+    kernel = kernel_source(f, f.name())
+    if kernel is not None:
+        source += kernel
     key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
     if key in _LOADED:
         return _LOADED[key]
@@ -396,7 +401,9 @@ def _load(f: ca.Function, mapped, target: Path, key: str) -> Built:
                 and all(g.sparsity_out(i) == ref.sparsity_out(i) for i in range(ref.n_out())))
         if not same:
             raise CompileError(f"{target}: the compiled {g.name()} does not match its Function's inputs and outputs")
-    return Built(single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)], _entry(lib, f.name()))
+    entry = _entry(lib, f.name())
+    return Built(single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)], entry,
+                 _kernel(lib, f.name()) if entry is not None else None)
 
 
 def _entry(lib, name: str) -> tuple[int, int] | None:
@@ -413,6 +420,15 @@ def _entry(lib, name: str) -> tuple[int, int] | None:
     if int_size() != 8 or not address:
         return None
     return address, checkout()
+
+
+def _kernel(lib, name: str) -> int | None:
+    """The address of the batch kernel of the Function `name` in a loaded library, or None (the
+    Function has none: an operation the kernel does not handle, or no vector extensions)."""
+    try:
+        return ctypes.cast(getattr(lib, kernel_name(name)), ctypes.c_void_p).value or None
+    except AttributeError:
+        return None
 
 
 # -------------------------------------------------------------------------------------------------

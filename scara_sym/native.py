@@ -4,15 +4,17 @@ A CasADi buffer call from Python (scara_sym._calls) costs about half a microseco
 work around 50 ns of arithmetic: type and shape checks, a copy into the buffer per input, the
 evaluation, the finiteness scalar, a copy out. SOURCE is a small C extension (the Python C API
 and numpy's) that does the same in one C call: `make(address, mem, in_sizes, out_shapes, work,
-fallback)` returns a callable taking exactly the numpy arguments, which
+fallback, kernel)` returns a callable taking exactly the numpy arguments, which
 
 * for float64 native-order numpy vectors of the input sizes (exact ndarray type, any stride)
   passes their data to the compiled function (strided ones copied first), writes the outputs
   straight into new numpy arrays of `out_shapes` (a float for a shape ()), and returns them
   (a tuple for several);
-* for C-contiguous (N, size) float64 arrays with one N >= 1 does the batch: N evaluations of the
-  same compiled function in a C loop over the points, each writing into row k of new (N, ...)
-  arrays (so a batch and N single calls give the same bits);
+* for C-contiguous (N, size) float64 arrays with one N >= 1 does the batch: one call of the
+  Function's batch kernel (scara_sym.batch_kernel: its arithmetic two points at a time in SIMD
+  lanes, the same operations in the same order) when it has one, else N evaluations of the same
+  compiled function in a C loop over the points; either writes row k of new (N, ...) arrays, and
+  a batch and N single calls give the same bits;
 * reads the finiteness scalar CHECK the evaluated Function returns last (scara_sym._calls.checked:
   sum |x| over every input and output element; summed over a batch's points) and, when it is not
   finite, returns nothing of its own: it calls `fallback` with the same arguments, the Python
@@ -51,12 +53,15 @@ SOURCE = r"""/* scara-sym's native call path (scara_sym.native): numpy arrays st
 
 typedef long long scs_int;  /* casadi_int */
 typedef int (*scs_eval)(const double** arg, double** res, scs_int* iw, double* w, int mem);
+/* a batch kernel (scara_sym.batch_kernel): N points, arg[i] / res[j] (N, size) C order, CHECK summed into *total */
+typedef int (*scs_kernel)(scs_int N, const double** arg, double** res, double* total);
 
 #define SCS_MAX_IN 8
 #define SCS_MAX_OUT 8
 
 typedef struct {
   scs_eval eval;
+  scs_kernel kernel;                   /* or NULL: the batch calls eval per point */
   int mem;
   int n_in, n_out;                     /* n_out: the outputs returned; the evaluated Function has one more, CHECK */
   npy_intp in_size[SCS_MAX_IN];
@@ -179,8 +184,13 @@ static PyObject* scs_batch(scs_fn* F, PyObject* const* args, Py_ssize_t nargs) {
   for (int j = 0; j < F->n_out; ++j) out[j] = (double*)PyArray_DATA((PyArrayObject*)outs[j]);
   double check, total = 0.0;
   int status = 0;
+  if (F->kernel != NULL) {
+    const double* in[SCS_MAX_IN];
+    for (int i = 0; i < F->n_in; ++i) in[i] = (const double*)base[i];
+    status = F->kernel((scs_int)N, in, out, &total);
+  }
   F->res[F->n_out] = &check;
-  for (npy_intp k = 0; k < N && status == 0; ++k) {
+  for (npy_intp k = 0; F->kernel == NULL && k < N && status == 0; ++k) {
     for (int i = 0; i < F->n_in; ++i) F->arg[i] = (const double*)base[i] + k * F->in_size[i];
     for (int j = 0; j < F->n_out; ++j) F->res[j] = out[j] + k * F->out_size[j];
     status = F->eval(F->arg, F->res, F->iw, F->w, F->mem);
@@ -196,20 +206,22 @@ static PyObject* scs_batch(scs_fn* F, PyObject* const* args, Py_ssize_t nargs) {
 
 static PyMethodDef scs_call_def = {"call", (PyCFunction)(void (*)(void))scs_call, METH_FASTCALL, NULL};
 
-/* make(eval address, mem, in_sizes, out_shapes, (sz_arg, sz_res, sz_iw, sz_w), fallback) -> the call */
+/* make(eval address, mem, in_sizes, out_shapes, (sz_arg, sz_res, sz_iw, sz_w), fallback[, kernel address]) -> the call */
 static PyObject* scs_make(PyObject* self, PyObject* args) {
   unsigned long long address;
   int mem;
   PyObject *in_sizes, *out_shapes, *fallback;
+  unsigned long long kernel = 0;
   long long sz_arg, sz_res, sz_iw, sz_w;
-  if (!PyArg_ParseTuple(args, "KiOO(LLLL)O", &address, &mem, &in_sizes, &out_shapes, &sz_arg, &sz_res, &sz_iw, &sz_w,
-                        &fallback))
+  if (!PyArg_ParseTuple(args, "KiOO(LLLL)O|K", &address, &mem, &in_sizes, &out_shapes, &sz_arg, &sz_res, &sz_iw, &sz_w,
+                        &fallback, &kernel))
     return NULL;
   scs_fn* F = (scs_fn*)PyMem_Calloc(1, sizeof(scs_fn));
   if (F == NULL) return PyErr_NoMemory();
   PyObject* capsule = PyCapsule_New(F, NULL, scs_free);
   if (capsule == NULL) { PyMem_Free(F); return NULL; }
   F->eval = (scs_eval)(uintptr_t)address;
+  F->kernel = kernel ? (scs_kernel)(uintptr_t)kernel : NULL;
   F->mem = mem;
   Py_INCREF(fallback);
   F->fallback = fallback;
