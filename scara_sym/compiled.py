@@ -11,7 +11,9 @@ The default comes from the environment variable SCARA_SYM_BACKEND, else "auto".
 For each Function f (as scara_sym._calls evaluates it: row-major outputs and the finiteness
 scalar), `casadi.CodeGenerator` writes one C file holding f, `f.map(CHUNK, "serial")` and
 `f.map(SMALL_CHUNK, "serial")`, its small helpers (casadi_sq, casadi_fabs, ...) made static
-so that the compiler inlines them; the C compiler ($CC, else `cc`) builds it with FLAGS into
+so that the compiler inlines them, and f's batch kernel (scara_sym.batch_kernel: the arithmetic
+of two points per SIMD vector, for the native path's batches; left out for a Function with an
+operation it does not handle); the C compiler ($CC, else `cc`) builds it with FLAGS into
 `<cache>/compiled/<key>-<sha256>.so` (its C source beside it as <key>.c), where <cache> is
 $SCARA_SYM_CACHE or ~/.cache/scara_sym, the key is the sha256 of the C source, the compiler (path,
 full `--version` text), FLAGS, the machine type and the CasADi version, and <sha256> is the
