@@ -22,9 +22,11 @@ pass 1, ... Values that cross passes live in arrays of CHUNK points; the rest in
 
 The kernel `int <name>(casadi_int N, const casadi_real** arg, casadi_real** res, casadi_real* total)`
 takes arg[i] as N rows of input i (C order, (N, size)), writes res[j] as N rows of output j for
-every output but the last, and adds the last output (scara_sym._calls' finiteness scalar CHECK)
-over the N points into *total. A short last chunk goes through padded copies (the last point
-repeated; the padding's outputs and CHECK dropped).
+every output but the last, sets *total to the sum of the last output (scara_sym._calls'
+finiteness scalar CHECK) over the N points, and returns 0. A last, short chunk is the CHUNK points
+ending at N: the points it shares with the chunk before are computed again, to the same bits (and
+their CHECK counted once). For N < CHUNK it does nothing and returns 1: the caller evaluates f
+point by point (scara_sym.native).
 
 A Function with an operation outside OPS (or an MX Function, or a non-finite constant) gets no
 kernel: `kernel_source` returns None and the batch calls the scalar code per point, as before.
@@ -225,34 +227,17 @@ def kernel_source(f: ca.Function, name: str) -> str | None:
         lines.append("  }")
     lines.append("}")
     n_in, n_out = len(S_in), len(S_out)
-    copy_in = "\n".join(f"      memcpy(pi{i} + r*{s}, arg[{i}] + (k + (r < n ? r : n - 1))*{s}, {s} * sizeof(casadi_real));"
-                        for i, s in enumerate(S_in))
-    copy_out = "\n".join(f"      memcpy(res[{j}] + (k + r)*{s}, po{j} + r*{s}, {s} * sizeof(casadi_real));"
-                         for j, s in enumerate(S_out))
     lines += [
         f"CASADI_SYMBOL_EXPORT int {kernel_name(name)}(casadi_int N, const casadi_real** arg, casadi_real** res, casadi_real* total) {{",
-        f"  const casadi_real* in[{n_in}]; casadi_real* out[{max(n_out, 1)}]; casadi_real chk[{C}]; casadi_real acc = 0;",
-        "  casadi_int k = 0, r, n;",
-        f"  for (; k + {C} <= N; k += {C}) {{",
-        *[f"    in[{i}] = arg[{i}] + k*{s};" for i, s in enumerate(S_in)],
-        *[f"    out[{j}] = res[{j}] + k*{s};" for j, s in enumerate(S_out)],
+        f"  const casadi_real* in[{n_in}]; casadi_real* out[{n_out}]; casadi_real chk[{C}]; casadi_real acc = 0;",
+        "  casadi_int k, start, r;",
+        f"  if (N < {C}) return 1;  /* fewer points than a chunk: nothing done (the caller evaluates f per point) */",
+        f"  for (k = 0; k < N; k += {C}) {{",
+        f"    start = k + {C} <= N ? k : N - {C};  /* a last chunk ends at N, overlapping the one before */",
+        *[f"    in[{i}] = arg[{i}] + start*{s};" for i, s in enumerate(S_in)],
+        *[f"    out[{j}] = res[{j}] + start*{s};" for j, s in enumerate(S_out)],
         f"    scs_chunk_{name}(in, out, chk);",
-        f"    for (r = 0; r < {C}; ++r) acc += chk[r];",
-        "  }",
-        "  if (k < N) {  /* the last, short chunk: padded copies (the last point repeated) */",
-        *[f"    casadi_real pi{i}[{C * s}];" for i, s in enumerate(S_in)],
-        *[f"    casadi_real po{j}[{C * s}];" for j, s in enumerate(S_out)],
-        "    n = N - k;",
-        f"    for (r = 0; r < {C}; ++r) {{",
-        copy_in,
-        "    }",
-        *[f"    in[{i}] = pi{i};" for i in range(n_in)],
-        *[f"    out[{j}] = po{j};" for j in range(n_out)],
-        f"    scs_chunk_{name}(in, out, chk);",
-        "    for (r = 0; r < n; ++r) {",
-        copy_out,
-        "      acc += chk[r];",
-        "    }",
+        f"    for (r = k - start; r < {C}; ++r) acc += chk[r];  /* each point's CHECK once */",
         "  }",
         "  *total = acc;",
         "  return 0;",

@@ -53,7 +53,8 @@ SOURCE = r"""/* scara-sym's native call path (scara_sym.native): numpy arrays st
 
 typedef long long scs_int;  /* casadi_int */
 typedef int (*scs_eval)(const double** arg, double** res, scs_int* iw, double* w, int mem);
-/* a batch kernel (scara_sym.batch_kernel): N points, arg[i] / res[j] (N, size) C order, CHECK summed into *total */
+/* a batch kernel (scara_sym.batch_kernel): N points, arg[i] / res[j] (N, size) C order, CHECK summed into
+   *total; returns 0, or 1 having done nothing (N below its chunk) */
 typedef int (*scs_kernel)(scs_int N, const double** arg, double** res, double* total);
 
 #define SCS_MAX_IN 8
@@ -183,14 +184,14 @@ static PyObject* scs_batch(scs_fn* F, PyObject* const* args, Py_ssize_t nargs) {
   double* out[SCS_MAX_OUT];
   for (int j = 0; j < F->n_out; ++j) out[j] = (double*)PyArray_DATA((PyArrayObject*)outs[j]);
   double check, total = 0.0;
-  int status = 0;
-  if (F->kernel != NULL) {
+  int status = 0, done = 0;
+  if (F->kernel != NULL) {  /* 0: done; 1: too few points for a chunk, nothing written */
     const double* in[SCS_MAX_IN];
     for (int i = 0; i < F->n_in; ++i) in[i] = (const double*)base[i];
-    status = F->kernel((scs_int)N, in, out, &total);
+    done = F->kernel((scs_int)N, in, out, &total) == 0;
   }
   F->res[F->n_out] = &check;
-  for (npy_intp k = 0; F->kernel == NULL && k < N && status == 0; ++k) {
+  for (npy_intp k = 0; !done && k < N && status == 0; ++k) {
     for (int i = 0; i < F->n_in; ++i) F->arg[i] = (const double*)base[i] + k * F->in_size[i];
     for (int j = 0; j < F->n_out; ++j) F->res[j] = out[j] + k * F->out_size[j];
     status = F->eval(F->arg, F->res, F->iw, F->w, F->mem);

@@ -18,7 +18,7 @@ from conftest import have_compiler
 pytestmark = pytest.mark.skipif(not have_compiler(), reason="no working C compiler")
 
 C = batch_kernel.CHUNK
-SIZES = (1, 2, 3, C - 1, C, C + 1, 2 * C + 5)
+SIZES = (1, 2, C - 1, C, C + 1, 2 * C - 1, 2 * C + 5)
 
 
 def _every_op():
@@ -85,7 +85,7 @@ def test_kernel_batch_equals_casadis_scalar_code_bit_for_bit(every_op, n):
 
 def test_kernel_batch_refuses_a_non_finite_point_by_name(every_op):
     X, Y = _points(2 * C + 3, 1)
-    Y[2 * C + 1, 1] = np.nan  # in the padded last chunk
+    Y[2 * C + 1, 1] = np.nan  # in the last chunk, which overlaps the one before
     with pytest.raises(InputError, match=r"argument 'y' is not finite at sample 65, element 1"):
         every_op.batch(X, Y)
     X[5, 0] = np.inf
