@@ -27,7 +27,7 @@ from pathlib import Path
 
 from .errors import ScaraSymError
 
-__all__ = ["NotebookError", "notebooks_folder", "sources", "parse_percent", "build", "execute", "normalise", "stored_path",
+__all__ = ["NotebookError", "setup", "notebooks_folder", "sources", "parse_percent", "build", "execute", "normalise", "stored_path",
            "problems", "regenerate", "main"]
 
 #: the notebook-level metadata every stored notebook carries (nothing that depends on the run)
@@ -39,6 +39,29 @@ _MARKER = re.compile(r"^# %%(?P<rest>.*)$")
 
 class NotebookError(ScaraSymError):
     """A notebook source that cannot be built, or a notebook that does not run."""
+
+
+# the notebooks' temporary folders (setup): kept until the kernel exits, then removed
+_SCRATCH: list = []
+_NAME = re.compile(r"[A-Za-z0-9_]{1,40}")
+
+
+def setup(name: str | None = None) -> Path | None:
+    """The first line of a notebook: numpy prints arrays with four fixed decimals, and, given the
+    notebook's short name, a new temporary folder for its figures is returned, removed when the
+    kernel exits: `figures = setup("nb05")`."""
+    import tempfile
+
+    import numpy as np
+
+    np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
+    if name is None:
+        return None
+    if not isinstance(name, str) or not _NAME.fullmatch(name):
+        raise NotebookError(f"setup: name {name!r} must be 1 to 40 letters, digits or underscores")
+    scratch = tempfile.TemporaryDirectory(prefix=f"scara_sym_{name}_")
+    _SCRATCH.append(scratch)
+    return Path(scratch.name)
 
 
 def notebooks_folder() -> Path:

@@ -19,9 +19,10 @@ from IPython.display import Math, display
 import scara_sym
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols, tidy
 from scara_sym.derive.robot_file import read_robot
+from scara_sym.notebooks import setup
 from scara_sym.transforms import transl, zyz_angles
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
+setup()  # numpy prints four fixed decimals
 robot = scara_sym.load()
 spec = read_robot(scara_sym.default_robot_file())
 sym = make_symbols(spec)

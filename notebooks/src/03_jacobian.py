@@ -20,13 +20,13 @@ from matplotlib.figure import Figure
 
 import scara_sym
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols, tidy
-from scara_sym.derive.robot_file import read_robot
+from scara_sym.notebooks import setup
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
+setup()  # numpy prints four fixed decimals
 robot = scara_sym.load()
-spec = read_robot(scara_sym.default_robot_file())
-sym = make_symbols(spec)
-kin = derive_kinematics(spec, sym)
+spec = robot.spec
+kin = derive_kinematics(spec, make_symbols(spec))  # stage 1 of the derivation, step by step in notebook 02
+sym = kin.sym
 q1, q2, q3, q4 = sym.q
 
 

@@ -11,19 +11,15 @@
 # *Tutorial examples 4 and 5 (section 3.3). Regenerate with `python -m scara_sym.notebooks 05`.*
 
 # %%
-import tempfile
-from pathlib import Path
-
 import numpy as np
 from IPython.display import Image, display
 
 import scara_sym
+from scara_sym.notebooks import setup
 from scara_sym.plots import animate, plot_joint_trajectory
 from scara_sym.trajectory import cartesian_line, quintic, trapezoidal, via_points
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb05_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb05")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 
 q_start = np.zeros(4)

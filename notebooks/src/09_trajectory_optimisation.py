@@ -20,19 +20,16 @@
 
 # %%
 import re
-import tempfile
-from pathlib import Path
 
 import numpy as np
 from IPython.display import Image, display
 
 import scara_sym
 from scara_sym import optimize
+from scara_sym.notebooks import setup
 from scara_sym.trajectory import quintic
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb09_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb09")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 q0 = np.zeros(4)
 q1 = np.array([np.pi / 2, -np.pi / 4, 0.1, np.pi / 2])
