@@ -11,8 +11,6 @@
 
 # %%
 import dataclasses
-import tempfile
-from pathlib import Path
 
 import numpy as np
 import sympy as sp
@@ -22,11 +20,10 @@ import scara_sym
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols
 from scara_sym.derive.robot_file import read_robot
 from scara_sym.display import dh_table
+from scara_sym.notebooks import setup
 from scara_sym.plots import plot_robot
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb01_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb01")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()  # the committed generated code of the default robot: no derivation
 robot
 

@@ -11,9 +11,6 @@
 # *Tutorial example 3 (section 3.2). Regenerate with `python -m scara_sym.notebooks 04`.*
 
 # %%
-import tempfile
-from pathlib import Path
-
 import numpy as np
 import sympy as sp
 from IPython.display import Image, Math, display
@@ -23,11 +20,10 @@ from scara_sym import workspace
 from scara_sym.derive.inverse_kinematics import derive_scara_ik
 from scara_sym.derive.kinematics import derive_kinematics, make_symbols
 from scara_sym.derive.robot_file import read_robot
+from scara_sym.notebooks import setup
 from scara_sym.plots import plot_robot, plot_workspace
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb04_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb04")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 spec = read_robot(scara_sym.default_robot_file())
 sym = make_symbols(spec)

@@ -25,8 +25,9 @@ from scara_sym.derive.kinematics import link_jacobians
 from scara_sym.derive.pipeline import derive
 from scara_sym.derive.robot_file import read_robot
 from scara_sym.display import dynamics_table, rotor_inertia_table
+from scara_sym.notebooks import setup
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
+setup()  # numpy prints four fixed decimals
 robot = scara_sym.load()
 spec = read_robot(scara_sym.default_robot_file())
 d = derive(spec, progress=lambda message: print("[derive]", message))  # all stages, with the symbolic checks

@@ -15,20 +15,16 @@
 # *Tutorial example 6 (section 4.3). Regenerate with `python -m scara_sym.notebooks 07`.*
 
 # %%
-import tempfile
-from pathlib import Path
-
 import numpy as np
 from IPython.display import Image, display
 
 import scara_sym
+from scara_sym.notebooks import setup
 from scara_sym.plots import plot_joint_torques
 from scara_sym.sizing import plot_sizing, size_motors
 from scara_sym.trajectory import quintic
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb07_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb07")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 rigid = robot.without_motors()
 

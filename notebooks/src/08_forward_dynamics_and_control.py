@@ -18,9 +18,7 @@
 
 # %%
 import io
-import tempfile
 import warnings
-from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -29,13 +27,12 @@ from matplotlib.figure import Figure
 
 import scara_sym
 from scara_sym import control
+from scara_sym.notebooks import setup
 from scara_sym.plots import plot_responses
 from scara_sym.simulate import JointLimitWarning
 from scara_sym.trajectory import quintic
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb08_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb08")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 
 

@@ -23,8 +23,9 @@ import numpy as np
 from IPython.display import Markdown, display
 
 import scara_sym
+from scara_sym.notebooks import setup
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
+setup()  # numpy prints four fixed decimals
 robot = scara_sym.load()
 folder = robot.folder  # the committed generated/scara_tutorial
 for f in sorted(folder.iterdir()):

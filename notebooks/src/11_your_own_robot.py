@@ -11,20 +11,17 @@
 
 # %%
 import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 from IPython.display import Markdown, display
 
 import scara_sym
 from scara_sym.display import dh_table
+from scara_sym.notebooks import setup
 from scara_sym.trajectory import quintic
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
 default = scara_sym.load()
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb11_")  # removed when the kernel exits
-work = Path(scratch.name)
+work = setup("nb11")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 # load(path) caches each derivation by the file's content hash (in ~/.cache/scara_sym); a private
 # cache makes this notebook derive afresh every time it runs
 os.environ["SCARA_SYM_CACHE"] = str(work / "cache")

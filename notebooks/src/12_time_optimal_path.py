@@ -20,7 +20,6 @@
 # *Regenerate with `python -m scara_sym.notebooks 12`.*
 
 # %%
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -29,11 +28,10 @@ from IPython.display import Image, display
 import scara_sym
 from scara_sym import optimize
 from scara_sym.cartesian import cartesian_line
+from scara_sym.notebooks import setup
 from scara_sym.plots.phase import plot_path_timing
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb12_")  # removed when the kernel exits
-figures = Path(scratch.name)
+figures = setup("nb12")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 rigid = robot.with_params(B_1=0.0, B_2=0.0, B_3=0.0, B_4=0.0, label="no viscous friction")
 

@@ -23,20 +23,17 @@
 
 # %%
 import re
-import tempfile
-from pathlib import Path
 
 import numpy as np
 from IPython.display import Image, display
 
 import scara_sym
 from scara_sym import identify
+from scara_sym.notebooks import setup
 from scara_sym.plots import plot_joint_trajectory
 from scara_sym.plots.identify import plot_identification
 
-np.set_printoptions(precision=4, suppress=True, floatmode="fixed")
-scratch = tempfile.TemporaryDirectory(prefix="scara_sym_nb13_")  # removed when the kernel exits
-folder = Path(scratch.name)
+folder = setup("nb13")  # numpy prints four fixed decimals; a temporary folder, removed when the kernel exits
 robot = scara_sym.load()
 bp = robot.base_parameters
 print(f"{robot.name}: {len(bp.standard_names)} standard parameters, {len(bp)} base parameters")
