@@ -127,6 +127,20 @@ def _fallback(ref):
     return fallback
 
 
+def _kernel_builder(ref):
+    """What the native call asks, once, on its first batch of backend.kernel_points points: the
+    address of the batch kernel (scara_sym.batch_kernel) of the FastFunction `ref` refers to, 0
+    for none. Weakly, as `_fallback`."""
+    def build() -> int:
+        ff = ref()
+        if ff is None or ff._engine is None or ff._engine.kind != "compiled":
+            return 0
+        address = ff._backend.kernel(ff._rm) or 0
+        ff._engine.kernel = address
+        return address
+    return build
+
+
 # -------------------------------------------------------------------------------------------------
 # engines: a Function for one configuration, and a way to run a batch
 
@@ -168,13 +182,14 @@ class _Chunked:
     kind = "compiled"
     TAIL_CALLS = 6
 
-    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes, entry=None, kernel=None):
+    def __init__(self, single: ca.Function, maps, in_sizes, out_sizes, entry=None):
         """maps: [(K, compiled f.map(K)), (k, compiled f.map(k))] (the second optional), K > k;
-        entry: (address, memory) of f's C function for scara_sym.native, or None; kernel: the
-        address of f's batch kernel (scara_sym.batch_kernel) for scara_sym.native, or None."""
+        entry: (address, memory) of f's C function for scara_sym.native, or None."""
         self.single = single
         self.entry = entry
-        self.kernel = kernel
+        #: the address of f's batch kernel (scara_sym.batch_kernel) once the native path has built
+        #: it (its first batch of backend.kernel_points points), 0 when f has none; None before
+        self.kernel = None
         maps = sorted(maps, key=lambda m: -m[0])
         self.sizes = [size for size, _ in maps]
         self.maps = [fm for _, fm in maps]
@@ -334,7 +349,7 @@ class FastFunction:
         if built is None:
             self._use(_Interpreted(self._rm))
         else:
-            self._use(_Chunked(built.single, built.maps, self.in_sizes, self._eng_sizes, built.entry, built.kernel))
+            self._use(_Chunked(built.single, built.maps, self.in_sizes, self._eng_sizes, built.entry))
 
     def _use_interpreter(self) -> None:
         """Evaluate with the SX virtual machine from now on (the compiled backend failed)."""
@@ -363,7 +378,7 @@ class FastFunction:
         address, mem = engine.entry
         return make(address, mem, self.in_sizes, self.shapes,
                     (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)),
-                    engine.kernel or 0)
+                    _kernel_builder(weakref.ref(self)), int(getattr(self._backend, "kernel_points", 0)))
 
     def _first_call(self, *args):
         self._materialise()

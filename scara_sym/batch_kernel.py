@@ -28,11 +28,12 @@ ending at N: the points it shares with the chunk before are computed again, to t
 their CHECK counted once). For N < CHUNK it does nothing and returns 1: the caller evaluates f
 point by point (scara_sym.native).
 
-A Function with an operation outside OPS (or an MX Function, or a non-finite constant) gets no
-kernel: `kernel_source` returns None and the batch calls the scalar code per point, as before.
-The kernel is C source appended to the library's source, so the library's cache key and checksum
-(scara_sym.compiled) cover it; without vector extensions (`__GNUC__` undefined) it is left out of
-the library and the loader finds no symbol.
+A Function with an operation outside OPS (or an MX Function, a non-finite constant, more than
+MAX_INSTRUCTIONS instructions) gets no kernel: `kernel_source` returns None and the batch calls the
+scalar code per point, as before. `library_source` is the C of a library holding the kernel alone;
+scara_sym.compiled builds it (`build_kernel`: its key and checksum cover this source) on the first
+large batch, so that single calls and small batches never pay its compile time. A compiler without
+GCC's vector extensions fails to build it, and the batch stays point by point.
 """
 from __future__ import annotations
 
@@ -40,10 +41,13 @@ import math
 
 import casadi as ca
 
-__all__ = ["CHUNK", "LANES", "OPS", "kernel_source", "kernel_name"]
+__all__ = ["CHUNK", "LANES", "OPS", "MAX_INSTRUCTIONS", "kernel_source", "library_source", "kernel_name"]
 
 #: points per chunk (the arrays between passes hold this many values)
 CHUNK = 32
+#: a Function with more instructions gets no kernel (its build would take seconds: the Puma's
+#: regressor has about 4000)
+MAX_INSTRUCTIONS = 2500
 #: points per vector (SSE2: two doubles; portable to every x86-64 and AArch64)
 LANES = 2
 
@@ -54,27 +58,27 @@ _VECTOR = {
     ca.OP_NEG: "(-{0})", ca.OP_SQ: "({0}*{0})", ca.OP_TWICE: "(scs_two*{0})", ca.OP_INV: "(scs_one/{0})",
     ca.OP_FABS: "scs_abs({0})",
 }
-# the lane operations: exactly CasADi's C for one point (CodeGenerator; its helpers casadi_* are in
-# the same source whenever the Function uses them)
+# the lane operations: CasADi's C for one point (CodeGenerator), its helpers spelt out as they are
+# in C99: casadi_fmin(x, y) is fmin(x, y), casadi_fmax fmax, casadi_sign(x) x<0 ? -1 : x>0 ? 1 : x
 _LANE = {
     ca.OP_SIN: "sin({0})", ca.OP_COS: "cos({0})", ca.OP_TAN: "tan({0})", ca.OP_SQRT: "sqrt({0})",
     ca.OP_EXP: "exp({0})", ca.OP_LOG: "log({0})", ca.OP_ASIN: "asin({0})", ca.OP_ACOS: "acos({0})",
     ca.OP_ATAN: "atan({0})", ca.OP_ATAN2: "atan2({0},{1})", ca.OP_POW: "pow({0},{1})",
-    ca.OP_FMIN: "casadi_fmin({0},{1})", ca.OP_FMAX: "casadi_fmax({0},{1})",
+    ca.OP_FMIN: "fmin({0},{1})", ca.OP_FMAX: "fmax({0},{1})",
     ca.OP_LT: "({0}<{1})", ca.OP_LE: "({0}<={1})", ca.OP_EQ: "({0}=={1})", ca.OP_NE: "({0}!={1})",
     ca.OP_NOT: "(!{0})", ca.OP_AND: "({0}&&{1})", ca.OP_OR: "({0}||{1})", ca.OP_IF_ELSE_ZERO: "({0}?{1}:0)",
-    ca.OP_SIGN: "casadi_sign({0})", ca.OP_TANH: "tanh({0})", ca.OP_SINH: "sinh({0})", ca.OP_COSH: "cosh({0})",
+    ca.OP_SIGN: "({0}<0 ? -1. : {0}>0 ? 1. : {0})", ca.OP_TANH: "tanh({0})", ca.OP_SINH: "sinh({0})", ca.OP_COSH: "cosh({0})",
 }
 #: the operations a kernel handles (besides inputs, constants and outputs)
 OPS = frozenset(_VECTOR) | frozenset(_LANE)
 
 _IN, _CONST, _OUT = ca.OP_INPUT, ca.OP_CONST, ca.OP_OUTPUT
 
-_PRELUDE = f"""
-/* scara_sym.batch_kernel: the arithmetic of {LANES} points per vector (GCC / clang vector extensions) */
-#if defined(__GNUC__) && !defined(SCS_KERNEL_PRELUDE)
-#define SCS_KERNEL_PRELUDE
+_PRELUDE = f"""/* scara_sym.batch_kernel: the arithmetic of {LANES} points per vector (GCC / clang vector extensions) */
+#include <math.h>
 #include <string.h>
+typedef double casadi_real;
+typedef long long int casadi_int;
 typedef double scs_v __attribute__((vector_size({8 * LANES})));
 typedef long long scs_m __attribute__((vector_size({8 * LANES})));
 static const scs_v scs_two = {{{", ".join(["2."] * LANES)}}};
@@ -85,7 +89,6 @@ static inline scs_v scs_abs(scs_v x) {{
 }}
 static inline scs_v scs_load(const casadi_real* p) {{ scs_v v; memcpy(&v, p, sizeof v); return v; }}
 static inline void scs_store(casadi_real* p, scs_v v) {{ memcpy(p, &v, sizeof v); }}
-#endif
 """
 
 
@@ -155,7 +158,8 @@ def kernel_source(f: ca.Function, name: str) -> str | None:
     """C of the batch kernel `kernel_name(name)` for the SX Function f (dense column inputs; its last
     output the finiteness scalar), to append to CasADi's generated source of f; None when f has an
     operation the kernel does not handle (OPS) or is no SXFunction."""
-    if not f.is_a("SXFunction") or f.n_in() < 1 or f.n_out() < 2 or f.nnz_out(f.n_out() - 1) != 1:
+    if (not f.is_a("SXFunction") or f.n_in() < 1 or f.n_out() < 2 or f.nnz_out(f.n_out() - 1) != 1
+            or f.n_instructions() > MAX_INSTRUCTIONS):
         return None
     try:
         p = _Program(f)
@@ -165,8 +169,7 @@ def kernel_source(f: ca.Function, name: str) -> str | None:
     S_out = [f.nnz_out(j) for j in range(f.n_out() - 1)]
     check = f.n_out() - 1
     C, W = CHUNK, LANES
-    lines = [_PRELUDE, "#if defined(__GNUC__)",
-             f"static void scs_chunk_{name}(const casadi_real* const* in, casadi_real* const* out, casadi_real* chk) {{"]
+    lines = [f"static void scs_chunk_{name}(const casadi_real* const* in, casadi_real* const* out, casadi_real* chk) {{"]
     for i in range(len(S_in)):
         lines.append(f"  const casadi_real* restrict i{i} = in[{i}];")
     for j in range(len(S_out)):
@@ -228,7 +231,7 @@ def kernel_source(f: ca.Function, name: str) -> str | None:
     lines.append("}")
     n_in, n_out = len(S_in), len(S_out)
     lines += [
-        f"CASADI_SYMBOL_EXPORT int {kernel_name(name)}(casadi_int N, const casadi_real** arg, casadi_real** res, casadi_real* total) {{",
+        f"int {kernel_name(name)}(casadi_int N, const casadi_real** arg, casadi_real** res, casadi_real* total) {{",
         f"  const casadi_real* in[{n_in}]; casadi_real* out[{n_out}]; casadi_real chk[{C}]; casadi_real acc = 0;",
         "  casadi_int k, start, r;",
         f"  if (N < {C}) return 1;  /* fewer points than a chunk: nothing done (the caller evaluates f per point) */",
@@ -242,7 +245,13 @@ def kernel_source(f: ca.Function, name: str) -> str | None:
         "  *total = acc;",
         "  return 0;",
         "}",
-        "#endif",
         "",
     ]
     return "\n".join(lines)
+
+
+def library_source(f: ca.Function, name: str) -> str | None:
+    """The C source of a library holding only f's batch kernel `kernel_name(name)` (kernel_source
+    with its prelude: types, vector helpers), or None when f gets no kernel."""
+    kernel = kernel_source(f, name)
+    return None if kernel is None else _PRELUDE + "\n" + kernel

@@ -11,9 +11,7 @@ The default comes from the environment variable SCARA_SYM_BACKEND, else "auto".
 For each Function f (as scara_sym._calls evaluates it: row-major outputs and the finiteness
 scalar), `casadi.CodeGenerator` writes one C file holding f, `f.map(CHUNK, "serial")` and
 `f.map(SMALL_CHUNK, "serial")`, its small helpers (casadi_sq, casadi_fabs, ...) made static
-so that the compiler inlines them, and f's batch kernel (scara_sym.batch_kernel: the arithmetic
-of two points per SIMD vector, for the native path's batches; left out for a Function with an
-operation it does not handle); the C compiler ($CC, else `cc`) builds it with FLAGS into
+so that the compiler inlines them; the C compiler ($CC, else `cc`) builds it with FLAGS into
 `<cache>/compiled/<key>-<sha256>.so` (its C source beside it as <key>.c), where <cache> is
 $SCARA_SYM_CACHE or ~/.cache/scara_sym, the key is the sha256 of the C source, the compiler (path,
 full `--version` text), FLAGS, the machine type and the CasADi version, and <sha256> is the
@@ -50,7 +48,15 @@ The native call path (scara_sym.native, `native_maker`): a small C extension, bu
 compiler, Python and numpy against their headers into <cache>/compiled/native/ and verified like
 every library (checksum in the name, key reported), calls each Function's compiled C straight
 from numpy arrays, single calls and batches; `build` gives the address of f's C function for it
-(Built.entry). Where it cannot be built (no Python.h, say) the Functions still run compiled,
+(Built.entry).
+
+Batch kernels (scara_sym.batch_kernel, `build_kernel`): the first batch of at least KERNEL_POINTS
+points of a Function through the native path builds f's batch kernel, C that evaluates many
+points at once, two per SIMD vector, to the same bits as f's C per point, in a library of its own
+(cached and verified like every library, <cache>/compiled/kernel/<key>-<sha256>.so; 0.1-0.3 s for
+the default robot's Functions). Later batches of any size from CHUNK points up call it once instead of f once per
+point. A Function without one (an operation the kernel does not handle, a very long one), or a
+failed build (logged), keeps the per-point loop. Where it cannot be built (no Python.h, say) the Functions still run compiled,
 through numpy buffers (scara_sym._calls); CompiledBackend.native_missing says why, and so does
 `robot.backend`.
 """
@@ -76,12 +82,12 @@ from typing import NamedTuple
 
 import casadi as ca
 
-from .batch_kernel import kernel_name, kernel_source
+from . import batch_kernel
 from .errors import InputError, ScaraSymError
 
 __all__ = ["CHUNK", "SMALL_CHUNK", "FLAGS", "BACKENDS", "CompileError", "CompilerWarning", "CacheWarning", "Compiler",
            "GCC_FLAGS", "find_compiler", "cache_folder", "select_backend", "CompiledBackend", "InterpretedBackend", "build", "Built",
-           "native_maker"]
+           "native_maker", "build_kernel", "KERNEL_POINTS"]
 
 #: points per call of the compiled map: a batch of N points is ceil(N / CHUNK) calls ...
 CHUNK = 1024
@@ -93,6 +99,8 @@ FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off")
 #: input reads so that sin(x) and cos(x) of one angle no longer see the same x and stay two libm
 #: calls; without it they become one sincos (the same bits, about a quarter off a batch's time)
 GCC_FLAGS = ("-fno-thread-jumps",)
+#: a batch of at least this many points builds its Function's batch kernel (`build_kernel`), once
+KERNEL_POINTS = 1000
 #: the values of `backend=` / SCARA_SYM_BACKEND
 BACKENDS = ("auto", "compiled", "interpreted")
 
@@ -306,11 +314,10 @@ def _static_helpers(source: str) -> str:
 
 
 class Built(NamedTuple):
-    """What `build` gives for a Function f: the compiled f and maps, f's C entry point and its batch kernel."""
+    """What `build` gives for a Function f: the compiled f and maps, and f's C entry point."""
     single: ca.Function              # f, compiled (casadi.external)
     maps: list                       # [(K, compiled f.map(K)), ...], K decreasing
     entry: tuple[int, int] | None    # (address of f's C function, its memory) for scara_sym.native, or None
-    kernel: int | None = None        # address of f's batch kernel (scara_sym.batch_kernel) for scara_sym.native, or None
 
 
 def _cached_library(source: str, folder: Path, key: str, compiler: Compiler, name: str, load, extra=()):
@@ -354,9 +361,6 @@ def build(f: ca.Function, compiler: Compiler, folder: Path, chunks=(CHUNK, SMALL
     for fm in mapped:
         cg.add(fm)
     source = _static_helpers(cg.dump())
-    kernel = kernel_source(f, f.name())
-    if kernel is not None:
-        source += kernel
     key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
     if key in _LOADED:
         return _LOADED[key]
@@ -403,9 +407,7 @@ def _load(f: ca.Function, mapped, target: Path, key: str) -> Built:
                 and all(g.sparsity_out(i) == ref.sparsity_out(i) for i in range(ref.n_out())))
         if not same:
             raise CompileError(f"{target}: the compiled {g.name()} does not match its Function's inputs and outputs")
-    entry = _entry(lib, f.name())
-    return Built(single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)], entry,
-                 _kernel(lib, f.name()) if entry is not None else None)
+    return Built(single, [(fm.size2_in(0), g) for fm, g in zip(mapped, maps)], _entry(lib, f.name()))
 
 
 def _entry(lib, name: str) -> tuple[int, int] | None:
@@ -424,13 +426,36 @@ def _entry(lib, name: str) -> tuple[int, int] | None:
     return address, checkout()
 
 
-def _kernel(lib, name: str) -> int | None:
-    """The address of the batch kernel of the Function `name` in a loaded library, or None (the
-    Function has none: an operation the kernel does not handle, or no vector extensions)."""
-    try:
-        return ctypes.cast(getattr(lib, kernel_name(name)), ctypes.c_void_p).value or None
-    except AttributeError:
+# -------------------------------------------------------------------------------------------------
+# batch kernels (scara_sym.batch_kernel): one library per Function, built on its first large batch
+
+# key -> (the loaded library, the kernel's address): loaded libraries stay loaded
+_KERNELS: dict[str, tuple] = {}
+
+
+def build_kernel(f: ca.Function, compiler: Compiler, folder: Path) -> int | None:
+    """The address of f's batch kernel (scara_sym.batch_kernel) from its own library in
+    `folder`/kernel, built if missing and verified like every library (checksum in the name, key reported); None
+    when f has no kernel (an operation it does not handle, or too many instructions). Raises
+    CompileError."""
+    source = batch_kernel.library_source(f, f.name())
+    if source is None:
         return None
+    key = hashlib.sha256((source + "\0" + compiler.identity).encode()).hexdigest()
+    if key not in _KERNELS:
+        symbol = batch_kernel.kernel_name(f.name())
+
+        def load(target: Path):
+            lib = _open(ctypes.CDLL, target, key, f"the batch kernel of {f.name()}")
+            try:
+                address = ctypes.cast(getattr(lib, symbol), ctypes.c_void_p).value
+            except AttributeError:
+                raise CompileError(f"{target}: it exports no {symbol}()") from None
+            return lib, address
+
+        _KERNELS[key] = _cached_library(source + _key_function(key, export=""), Path(folder) / "kernel", key, compiler,
+                                        f"the batch kernel of {f.name()}", load)
+    return _KERNELS[key][1]
 
 
 # -------------------------------------------------------------------------------------------------
@@ -511,6 +536,9 @@ class InterpretedBackend:
     def native(self):
         return None
 
+    def kernel(self, f: ca.Function):
+        return None
+
     def register(self, user) -> None:
         pass
 
@@ -526,8 +554,11 @@ class CompiledBackend:
     """Builds each Function on its first call (`build`); in non-strict mode a failure warns once
     and switches every FastFunction of this backend to the interpreter."""
 
-    def __init__(self, compiler: Compiler, folder: Path, strict: bool = False, chunks=None, native: bool = True):
+    def __init__(self, compiler: Compiler, folder: Path, strict: bool = False, chunks=None, native: bool = True,
+                 kernel_points: int = KERNEL_POINTS):
         self.compiler, self.folder, self.strict = compiler, Path(folder), strict
+        #: a batch of at least this many points builds its Function's kernel (`kernel`)
+        self.kernel_points = max(1, int(kernel_points))
         self.chunks = tuple(sorted({int(k) for k in (chunks or (CHUNK, SMALL_CHUNK))}, reverse=True))
         self.failed = _FAILED.get((compiler.identity, str(self.folder)), "") if not strict else ""
         self._users: weakref.WeakSet = weakref.WeakSet()
@@ -559,6 +590,17 @@ class CompiledBackend:
                 self._native, self.native_missing = False, str(e)
                 _log.info("no native call path: %s", e)
         return self._native or None
+
+    def kernel(self, f: ca.Function) -> int | None:
+        """The address of f's batch kernel (`build_kernel`), or None: f has none, or building it
+        failed (logged at INFO, never raised: the batch then evaluates f point by point)."""
+        if self.failed:
+            return None
+        try:
+            return build_kernel(f, self.compiler, self.folder)
+        except CompileError as e:
+            _log.info("no batch kernel for %s: %s", f.name(), e)
+            return None
 
     def register(self, user) -> None:
         """A FastFunction to switch to the interpreter should building fail (user._use_interpreter())."""

@@ -4,7 +4,7 @@ A CasADi buffer call from Python (scara_sym._calls) costs about half a microseco
 work around 50 ns of arithmetic: type and shape checks, a copy into the buffer per input, the
 evaluation, the finiteness scalar, a copy out. SOURCE is a small C extension (the Python C API
 and numpy's) that does the same in one C call: `make(address, mem, in_sizes, out_shapes, work,
-fallback, kernel)` returns a callable taking exactly the numpy arguments, which
+fallback, builder, min_points)` returns a callable taking exactly the numpy arguments, which
 
 * for float64 native-order numpy vectors of the input sizes (exact ndarray type, any stride)
   passes their data to the compiled function (strided ones copied first), writes the outputs
@@ -14,7 +14,9 @@ fallback, kernel)` returns a callable taking exactly the numpy arguments, which
   Function's batch kernel (scara_sym.batch_kernel: its arithmetic two points at a time in SIMD
   lanes, the same operations in the same order) when it has one, else N evaluations of the same
   compiled function in a C loop over the points; either writes row k of new (N, ...) arrays, and
-  a batch and N single calls give the same bits;
+  a batch and N single calls give the same bits. The kernel is asked for once, from `builder`
+  (Python: it builds the kernel's library, scara_sym.compiled.build_kernel, and returns its
+  address, 0 for none) on the first batch of at least `min_points` points;
 * reads the finiteness scalar CHECK the evaluated Function returns last (scara_sym._calls.checked:
   sum |x| over every input and output element; summed over a batch's points) and, when it is not
   finite, returns nothing of its own: it calls `fallback` with the same arguments, the Python
@@ -72,12 +74,15 @@ typedef struct {
   const double** arg; double** res; scs_int* iw; double* w;
   double* strided;                     /* room for inputs copied from strided arrays */
   PyObject* fallback;                  /* the Python call: any other arguments, and every non-finite CHECK */
+  PyObject* builder;                   /* or NULL: called once, on the first batch of min_points, for the kernel's address */
+  npy_intp min_points;
 } scs_fn;
 
 static void scs_free(PyObject* capsule) {
   scs_fn* F = (scs_fn*)PyCapsule_GetPointer(capsule, NULL);
   if (F == NULL) return;
   Py_XDECREF(F->fallback);
+  Py_XDECREF(F->builder);
   PyMem_Free(F->arg); PyMem_Free(F->res); PyMem_Free(F->iw); PyMem_Free(F->w); PyMem_Free(F->strided);
   PyMem_Free(F);
 }
@@ -179,6 +184,17 @@ static PyObject* scs_batch(scs_fn* F, PyObject* const* args, Py_ssize_t nargs) {
     N = PyArray_DIM(A, 0);
     base[i] = PyArray_BYTES(A);
   }
+  if (F->builder != NULL && N >= F->min_points) {  /* the first large batch: build the kernel (Python), once */
+    PyObject* builder = F->builder;
+    F->builder = NULL;
+    PyObject* got = PyObject_CallObject(builder, NULL);
+    Py_DECREF(builder);
+    if (got == NULL) return NULL;
+    unsigned long long kernel = PyLong_AsUnsignedLongLong(got);
+    Py_DECREF(got);
+    if (kernel == (unsigned long long)-1 && PyErr_Occurred()) return NULL;
+    F->kernel = kernel ? (scs_kernel)(uintptr_t)kernel : NULL;
+  }
   PyObject* outs[SCS_MAX_OUT];
   if (scs_outputs(F, outs, N, 1) == NULL) return NULL;
   double* out[SCS_MAX_OUT];
@@ -207,22 +223,28 @@ static PyObject* scs_batch(scs_fn* F, PyObject* const* args, Py_ssize_t nargs) {
 
 static PyMethodDef scs_call_def = {"call", (PyCFunction)(void (*)(void))scs_call, METH_FASTCALL, NULL};
 
-/* make(eval address, mem, in_sizes, out_shapes, (sz_arg, sz_res, sz_iw, sz_w), fallback[, kernel address]) -> the call */
+/* make(eval address, mem, in_sizes, out_shapes, (sz_arg, sz_res, sz_iw, sz_w), fallback[, builder, min_points]) -> the call */
 static PyObject* scs_make(PyObject* self, PyObject* args) {
   unsigned long long address;
   int mem;
   PyObject *in_sizes, *out_shapes, *fallback;
-  unsigned long long kernel = 0;
+  PyObject* builder = Py_None;
+  long long min_points = 0;
   long long sz_arg, sz_res, sz_iw, sz_w;
-  if (!PyArg_ParseTuple(args, "KiOO(LLLL)O|K", &address, &mem, &in_sizes, &out_shapes, &sz_arg, &sz_res, &sz_iw, &sz_w,
-                        &fallback, &kernel))
+  if (!PyArg_ParseTuple(args, "KiOO(LLLL)O|OL", &address, &mem, &in_sizes, &out_shapes, &sz_arg, &sz_res, &sz_iw, &sz_w,
+                        &fallback, &builder, &min_points))
     return NULL;
   scs_fn* F = (scs_fn*)PyMem_Calloc(1, sizeof(scs_fn));
   if (F == NULL) return PyErr_NoMemory();
   PyObject* capsule = PyCapsule_New(F, NULL, scs_free);
   if (capsule == NULL) { PyMem_Free(F); return NULL; }
   F->eval = (scs_eval)(uintptr_t)address;
-  F->kernel = kernel ? (scs_kernel)(uintptr_t)kernel : NULL;
+  F->kernel = NULL;
+  if (builder != Py_None && min_points > 0) {
+    Py_INCREF(builder);
+    F->builder = builder;
+    F->min_points = (npy_intp)min_points;
+  }
   F->mem = mem;
   Py_INCREF(fallback);
   F->fallback = fallback;

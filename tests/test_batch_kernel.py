@@ -43,7 +43,9 @@ def _every_op():
 
 @pytest.fixture(scope="module")
 def backend():
-    return compiled.select_backend("compiled")
+    """The compiled backend, building kernels from batches of 2 * CHUNK points on."""
+    default = compiled.select_backend("compiled")
+    return compiled.CompiledBackend(default.compiler, default.folder, strict=True, kernel_points=2 * C)
 
 
 @pytest.fixture(scope="module")
@@ -52,6 +54,9 @@ def every_op(backend):
     ff(np.zeros(3), np.ones(2))  # built
     if ff.native is None:
         pytest.skip(f"no native call path here: {backend.native_missing}")
+    ff.batch(*_points(C, 0))
+    assert ff.engine_object.kernel is None  # a batch below kernel_points builds no kernel
+    ff.batch(*_points(2 * C, 0))
     return ff
 
 
@@ -64,7 +69,7 @@ def test_every_operation_is_used_and_the_kernel_is_built(every_op):
     f = every_op._rm
     used = {f.instruction_id(k) for k in range(f.n_instructions())}
     assert batch_kernel.OPS <= used, sorted(batch_kernel.OPS - used)
-    assert every_op.engine_object.kernel is not None
+    assert every_op.engine_object.kernel
 
 
 @pytest.mark.parametrize("n", SIZES)
@@ -99,21 +104,27 @@ def test_a_function_with_another_operation_gets_no_kernel_and_still_batches(back
     ff = FastFunction(f, backend)
     ff(np.zeros(2))
     assert batch_kernel.kernel_source(ff._rm, "floored") is None
-    assert ff.engine_object.kernel is None
-    X = _points(C + 3, 4)[0][:, :2].copy()
+    X = _points(2 * C + 3, 4)[0][:, :2].copy()
     Y = ff.batch(X)
+    assert ff.engine_object.kernel == 0  # asked for, none
     for k in range(len(X)):
         np.testing.assert_array_equal(Y[k], ff(X[k]))
 
 
-def test_the_robots_batches_run_in_kernels():
+def test_the_robots_large_batches_run_in_kernels():
     robot = scara_sym.load()
     if "compiled" not in robot.backend:
         pytest.skip(robot.backend)
-    z = np.zeros((3, robot.n))
+    rng = np.random.default_rng(7)
+    N = compiled.KERNEL_POINTS + 7  # the last chunk overlaps the one before
+    X = [rng.uniform(-3, 3, (N, robot.n)) for _ in range(3)]
+    rows = [*range(0, N, 97), *range(N - C - 2, N)]
     for name in ("fk", "jacobian", "mass_matrix", "inverse_dynamics", "forward_dynamics"):
         ff = robot.calls[name]
-        ff(*[z] * ff.n_in)
+        ff(*[x[0] for x in X[:ff.n_in]])
         if ff.native is None:
             pytest.skip(robot.backend)
-        assert ff.engine_object.kernel is not None, name
+        batch = getattr(robot, name)(*X[:ff.n_in])
+        assert ff.engine_object.kernel, name
+        for k in rows:  # a batch row = the single call (CasADi's scalar C), bit for bit
+            np.testing.assert_array_equal(batch[k], getattr(robot, name)(*[x[k] for x in X[:ff.n_in]]), err_msg=name)

@@ -301,11 +301,15 @@ _RACER = textwrap.dedent("""
 """)
 
 # a compiler that waits (up to 60 s) until two compilations of scara-sym code have started (the
-# probe and the native call path, built against Python's headers, go straight through)
+# probe, the native call path, built against Python's headers, and the batch kernel, built in
+# compiled/kernel/ on the 1000-point batch, go straight through)
 _SLOW_CC = textwrap.dedent("""\
     #!/bin/sh
     case "$*" in
       *--version*|*probe-*|*/include/python*) exec cc "$@" ;;
+    esac
+    case "$(pwd)" in
+      */compiled/kernel/*) exec cc "$@" ;;
     esac
     touch "$RACE_DIR/started.$$"
     i=0
