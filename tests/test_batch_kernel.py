@@ -128,3 +128,20 @@ def test_the_robots_large_batches_run_in_kernels():
         assert ff.engine_object.kernel, name
         for k in rows:  # a batch row = the single call (CasADi's scalar C), bit for bit
             np.testing.assert_array_equal(batch[k], getattr(robot, name)(*[x[k] for x in X[:ff.n_in]]), err_msg=name)
+
+
+def test_a_damaged_kernel_library_is_not_loaded_but_rebuilt(monkeypatch, tmp_path, backend):
+    f = FastFunction(_every_op(), None)._rm
+    monkeypatch.setattr(compiled, "_KERNELS", {})
+    first = compiled.build_kernel(f, backend.compiler, tmp_path)
+    (lib,) = (tmp_path / "kernel").glob("*.so")
+    data = bytearray(lib.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    lib.unlink()  # a new file: the loaded library's pages stay as they are
+    lib.write_bytes(bytes(data))
+    monkeypatch.setattr(compiled, "_KERNELS", {})
+    with pytest.warns(compiled.CacheWarning, match="does not match"):
+        again = compiled.build_kernel(f, backend.compiler, tmp_path)
+    assert first and again
+    (rebuilt,) = (tmp_path / "kernel").glob("*.so")
+    assert rebuilt.name == lib.name and rebuilt.read_bytes() != bytes(data)
