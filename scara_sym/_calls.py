@@ -24,6 +24,10 @@ Two engines evaluate (see scara_sym.compiled for how one is chosen):
   point), never a Python loop over points. Single calls use the compiled f from the same
   library, so single and batch results agree bit for bit.
 
+With the native call path (scara_sym.native) a batch is one C call instead; from
+compiled.KERNEL_POINTS points on it builds, once, the Function's batch kernel
+(scara_sym.batch_kernel), which does the arithmetic of two points per SIMD instruction.
+
 Every evaluation of a buffer is preceded by setting all its input and output pointers, and
 between calls the compiled maps' buffers point at memory of their own (a buffer keeps raw
 pointers; the caller's arrays may be freed).

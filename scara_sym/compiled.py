@@ -50,15 +50,17 @@ every library (checksum in the name, key reported), calls each Function's compil
 from numpy arrays, single calls and batches; `build` gives the address of f's C function for it
 (Built.entry).
 
+Where it cannot be built (no Python.h, say) the Functions still run compiled, through numpy
+buffers (scara_sym._calls); CompiledBackend.native_missing says why, and so does `robot.backend`.
+
 Batch kernels (scara_sym.batch_kernel, `build_kernel`): the first batch of at least KERNEL_POINTS
 points of a Function through the native path builds f's batch kernel, C that evaluates many
 points at once, two per SIMD vector, to the same bits as f's C per point, in a library of its own
 (cached and verified like every library, <cache>/compiled/kernel/<key>-<sha256>.so; 0.1-0.3 s for
-the default robot's Functions). Later batches of any size from CHUNK points up call it once instead of f once per
-point. A Function without one (an operation the kernel does not handle, a very long one), or a
-failed build (logged), keeps the per-point loop. Where it cannot be built (no Python.h, say) the Functions still run compiled,
-through numpy buffers (scara_sym._calls); CompiledBackend.native_missing says why, and so does
-`robot.backend`.
+each of the default robot's Functions). From then on every batch of batch_kernel.CHUNK points or
+more is one call of the kernel instead of one call of f per point. A Function without a kernel
+(an operation it does not handle, a very long one), or a failed build (logged at INFO), keeps the
+per-point loop. Single calls and smaller batches never build one.
 """
 from __future__ import annotations
 
@@ -435,9 +437,9 @@ _KERNELS: dict[str, tuple] = {}
 
 def build_kernel(f: ca.Function, compiler: Compiler, folder: Path) -> int | None:
     """The address of f's batch kernel (scara_sym.batch_kernel) from its own library in
-    `folder`/kernel, built if missing and verified like every library (checksum in the name, key reported); None
-    when f has no kernel (an operation it does not handle, or too many instructions). Raises
-    CompileError."""
+    `folder`/kernel, built if missing and verified like every library (checksum in the name, key
+    reported); None when f has no kernel (an operation it does not handle, or too many
+    instructions). Raises CompileError."""
     source = batch_kernel.library_source(f, f.name())
     if source is None:
         return None
@@ -453,8 +455,8 @@ def build_kernel(f: ca.Function, compiler: Compiler, folder: Path) -> int | None
                 raise CompileError(f"{target}: it exports no {symbol}()") from None
             return lib, address
 
-        _KERNELS[key] = _cached_library(source + _key_function(key, export=""), Path(folder) / "kernel", key, compiler,
-                                        f"the batch kernel of {f.name()}", load)
+        _KERNELS[key] = _cached_library(source + _key_function(key, export=""), Path(folder) / "kernel", key,
+                                        compiler, f"the batch kernel of {f.name()}", load)
     return _KERNELS[key][1]
 
 
