@@ -38,6 +38,7 @@ GCC's vector extensions fails to build it, and the batch stays point by point.
 from __future__ import annotations
 
 import math
+import re
 
 import casadi as ca
 
@@ -73,6 +74,7 @@ _LANE = {
 OPS = frozenset(_VECTOR) | frozenset(_LANE)
 
 _IN, _CONST, _OUT = ca.OP_INPUT, ca.OP_CONST, ca.OP_OUTPUT
+_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,80}")
 
 _PRELUDE = f"""/* scara_sym.batch_kernel: the arithmetic of {LANES} points per vector (GCC / clang vector extensions) */
 #include <math.h>
@@ -155,11 +157,14 @@ class _NoKernel(Exception):
 
 
 def kernel_source(f: ca.Function, name: str) -> str | None:
-    """C of the batch kernel `kernel_name(name)` for the SX Function f (dense column inputs; its last
-    output the finiteness scalar), to append to CasADi's generated source of f; None when f has an
-    operation the kernel does not handle (OPS) or is no SXFunction."""
+    """C of the batch kernel `kernel_name(name)` (and its chunk function) for the SX Function f
+    (dense inputs and outputs; its last output the finiteness scalar), after the prelude of
+    `library_source`; None when f has an operation the kernel does not handle (OPS), more than
+    MAX_INSTRUCTIONS instructions, or is no SXFunction, or `name` is no C identifier."""
     if (not f.is_a("SXFunction") or f.n_in() < 1 or f.n_out() < 2 or f.nnz_out(f.n_out() - 1) != 1
-            or f.n_instructions() > MAX_INSTRUCTIONS):
+            or f.n_instructions() > MAX_INSTRUCTIONS or not _IDENTIFIER.fullmatch(name)
+            or not all(f.sparsity_in(i).is_dense() for i in range(f.n_in()))
+            or not all(f.sparsity_out(j).is_dense() for j in range(f.n_out()))):
         return None
     try:
         p = _Program(f)

@@ -145,3 +145,13 @@ def test_a_damaged_kernel_library_is_not_loaded_but_rebuilt(monkeypatch, tmp_pat
     assert first and again
     (rebuilt,) = (tmp_path / "kernel").glob("*.so")
     assert rebuilt.name == lib.name and rebuilt.read_bytes() != bytes(data)
+
+
+def test_no_kernel_for_what_it_cannot_take():
+    x = ca.SX.sym("x", 2)
+    ok = FastFunction(ca.Function("ok", [x], [x * 2]), None)._rm
+    assert batch_kernel.kernel_source(ok, "ok") is not None
+    assert batch_kernel.kernel_source(ok, "no; C") is None  # the name goes into C identifiers
+    sparse = ca.Function("sparse", [x], [ca.vertcat(x[0], ca.SX(1, 1)), ca.fabs(x[0])])
+    assert batch_kernel.kernel_source(sparse, "sparse") is None  # a structural zero in an output
+    assert batch_kernel.kernel_source(ca.Function("mx", [ca.MX.sym("y", 2)], [ca.MX.sym("y", 2) * 0, 1]), "mx") is None
