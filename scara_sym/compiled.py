@@ -532,7 +532,7 @@ class InterpretedBackend:
     def description(self) -> str:
         return "interpreted (casadi SX VM" + (f"; {self.why}" if self.why else "") + ")"
 
-    def build(self, f: ca.Function):
+    def build(self, f: ca.Function, batched: bool = True):
         return None
 
     def native(self):
@@ -608,12 +608,14 @@ class CompiledBackend:
         """A FastFunction to switch to the interpreter should building fail (user._use_interpreter())."""
         self._users.add(user)
 
-    def build(self, f: ca.Function):
-        """Built(single, [(K, mapped), ...], entry) compiled Functions for f, or None: use the interpreter."""
+    def build(self, f: ca.Function, batched: bool = True):
+        """Built(single, [(K, mapped), ...], entry) compiled Functions for f, or None: use the interpreter.
+        batched=False: f alone, no mapped copies (a Function never called on a batch, such as a whole
+        simulation loop, whose maps would cost seconds of CasADi and compiler time and be unused)."""
         if self.failed:
             return None
         try:
-            return build(f, self.compiler, self.folder, self.chunks)
+            return build(f, self.compiler, self.folder, self.chunks if batched else ())
         except CompileError as e:
             if self.strict:
                 raise

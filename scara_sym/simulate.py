@@ -326,7 +326,8 @@ class LoopFunctions:
         backend = cmod.select_backend("compiled" if strict else "auto")
         if backend.kind != "compiled":
             return None
-        built = [backend.build(f) if f is not None else (None, []) for f in (self.function, self.tail_function)]
+        built = [backend.build(f, batched=False) if f is not None else (None, [])
+                 for f in (self.function, self.tail_function)]
         if any(b is None for b in built):
             return None
         self.compiled = ((built[0][0], built[1][0]), f"casadi mapaccum, compiled ({backend.compiler.label})")
