@@ -43,7 +43,7 @@ from pathlib import Path
 
 from .. import geometry_params
 from ..errors import RobotFileError
-from ..spec import PARAM_RULES, RobotSpec, TableReader, parse_robot
+from ..spec import PARAM_RULES, RobotSpec, TableReader, file_bytes, parse_robot
 from .errors import StudyError, StudyFileError
 
 __all__ = ["StudyError", "StudyFileError", "Study", "Variable", "Sampling", "CatalogueMotor", "JointChoice", "Task",
@@ -626,10 +626,6 @@ def parse_study(text: str | bytes, source: str = "<string>", base: str | Path | 
 
 def read_study(path: str | Path) -> Study:
     """Read and validate a study file (StudyFileError naming the field; OSError when unreadable)."""
-    path = Path(path)
-    try:
-        raw = path.read_bytes()
-    except OSError as e:
-        raise StudyFileError(f"{path}: cannot read the study file ({e.strerror or e})") from None
-    return parse_study(raw, source=str(path), base=path.parent)
+    raw, source = file_bytes(path, "study file", StudyFileError)
+    return parse_study(raw, source=source, base=Path(path).parent)
 
