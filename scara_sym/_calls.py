@@ -24,6 +24,10 @@ Two engines evaluate (see scara_sym.compiled for how one is chosen):
   point), never a Python loop over points. Single calls use the compiled f from the same
   library, so single and batch results agree bit for bit.
 
+With the native call path (scara_sym.native) a batch is one C call instead; from
+compiled.KERNEL_POINTS points on it builds, once, the Function's batch kernel
+(scara_sym.batch_kernel), which does the arithmetic of two points per SIMD instruction.
+
 Every evaluation of a buffer is preceded by setting all its input and output pointers, and
 between calls the compiled maps' buffers point at memory of their own (a buffer keeps raw
 pointers; the caller's arrays may be freed).
@@ -127,6 +131,20 @@ def _fallback(ref):
     return fallback
 
 
+def _kernel_builder(ref):
+    """What the native call asks, once, on its first batch of backend.kernel_points points: the
+    address of the batch kernel (scara_sym.batch_kernel) of the FastFunction `ref` refers to, 0
+    for none. Weakly, as `_fallback`."""
+    def build() -> int:
+        ff = ref()
+        if ff is None or ff._engine is None or ff._engine.kind != "compiled":
+            return 0
+        address = ff._backend.kernel(ff._rm) or 0
+        ff._engine.kernel = address
+        return address
+    return build
+
+
 # -------------------------------------------------------------------------------------------------
 # engines: a Function for one configuration, and a way to run a batch
 
@@ -173,6 +191,9 @@ class _Chunked:
         entry: (address, memory) of f's C function for scara_sym.native, or None."""
         self.single = single
         self.entry = entry
+        #: the address of f's batch kernel (scara_sym.batch_kernel) once the native path has built
+        #: it (its first batch of backend.kernel_points points), 0 when f has none; None before
+        self.kernel = None
         maps = sorted(maps, key=lambda m: -m[0])
         self.sizes = [size for size, _ in maps]
         self.maps = [fm for _, fm in maps]
@@ -360,7 +381,8 @@ class FastFunction:
         single = engine.single
         address, mem = engine.entry
         return make(address, mem, self.in_sizes, self.shapes,
-                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)))
+                    (single.sz_arg(), single.sz_res(), single.sz_iw(), single.sz_w()), _fallback(weakref.ref(self)),
+                    _kernel_builder(weakref.ref(self)), int(getattr(self._backend, "kernel_points", 0)))
 
     def _first_call(self, *args):
         self._materialise()

@@ -19,8 +19,10 @@
     scara-sym identify ROBOT.toml DATA.csv -o IDENTIFIED.toml [--validate OTHER.csv] [--report DIR]
                                         identify the dynamic parameters from a log (scara_sym.identify)
     scara-sym bench-identify [ARGS...]  the regressor against Pinocchio's, and a whole identification
-    scara-sym study STUDY.toml -o DIR   a design study (scara_sym.study); --workers N, --scheduler ADDR, --resume
-    scara-sym bench-study [ARGS...]     designs per second of a study, serially and on Dask (scara_sym.study.bench)
+    scara-sym sweep STUDY.toml -o DIR   a design study (scara_sym.sweep); --workers N, --scheduler ADDR, --resume
+                                        (`scara-sym study` is the same command)
+    scara-sym bench-sweep [ARGS...]     designs per second of a sweep, serially and on Dask (scara_sym.study.bench;
+                                        `scara-sym bench-study` is the same)
 
 Errors scara-sym raises on purpose (ScaraSymError) print as one line
 "scara-sym: error: <message>" on stderr with exit status 2, without a traceback.
@@ -285,7 +287,6 @@ def cmd_study(args) -> int:
     return run_command(args)
 
 
-#: commands whose arguments all go to another module's main(argv)
 #: commands whose every argument belongs to their own module's main(argv): name -> (module below
 #: scara_sym, one line of help for `scara-sym --help`)
 PASS_THROUGH = {
@@ -294,7 +295,9 @@ PASS_THROUGH = {
     "bench-opt": ("bench_opt", "solve times of minimum-time trajectory optimisation for N = 50, 100, 200"),
     "bench-topp": ("bench.topp", "minimum time along a fixed path against TOPP-RA (toppra): durations and solve times"),
     "bench-identify": ("bench.identify", "time the regressor against Pinocchio's and a whole identification"),
-    "bench-study": ("study.bench", "designs per second of a study, serially and on 1 and 2 local Dask workers"),
+    "bench-sweep": ("study.bench", "designs per second of a sweep, serially and on 1 and 2 local Dask workers, and "
+                                   "a cycle design's cost"),
+    "bench-study": ("study.bench", "the same as bench-sweep (its older name)"),
     "notebooks": ("notebooks", "execute the notebooks from notebooks/src and store them with their outputs"),
 }
 
@@ -314,12 +317,14 @@ def cmd_pass_through(command: str, argv: list[str]) -> int:
 
 # -- parser ---------------------------------------------------------------------------------------
 
-def _command(sub, name: str, func) -> argparse.ArgumentParser:
-    """A subcommand `name` running func(args); func's docstring is its help: the first line for
-    `scara-sym --help` (without the full stop), the paragraph below it for `scara-sym NAME --help`."""
+def _command(sub, name: str, func, aliases=()) -> argparse.ArgumentParser:
+    """A subcommand `name` (also called by its `aliases`) running func(args); func's docstring is its
+    help: the first line for `scara-sym --help` (without the full stop), the paragraph below it for
+    `scara-sym NAME --help`."""
     doc = inspect.cleandoc(func.__doc__ or name)  # no docstrings under python -OO: the bare name
     text, _, description = doc.partition("\n\n")
-    p = sub.add_parser(name, help=text[0].lower() + text[1:].rstrip("."), description=" ".join(description.split()))
+    p = sub.add_parser(name, aliases=list(aliases), help=text[0].lower() + text[1:].rstrip("."),
+                       description=" ".join(description.split()))
     p.set_defaults(func=func)
     return p
 
@@ -384,7 +389,7 @@ def build_parser() -> argparse.ArgumentParser:
                                                               "the positions' band)")
     _force(p, "replace an existing output file")
 
-    p = _command(sub, "study", cmd_study)
+    p = _command(sub, "sweep", cmd_study, aliases=["study"])
     p.add_argument("study", metavar="STUDY.toml", help="the study file")
     _out(p, "RESULTS_DIR", "the results folder: new, empty, or one this study wrote (with --resume)")
     where = p.add_mutually_exclusive_group()

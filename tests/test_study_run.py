@@ -21,77 +21,10 @@ ROOT = Path(__file__).resolve().parents[1]
 Q0 = [0.0, 0.0, 0.0, 0.0]
 Q1 = [1.5707963267948966, -0.7853981633974483, 0.1, 1.5707963267948966]
 
-#: 2 x 5 x 2 x 2 x 5 = 200 designs, sized along a 0.5 s quintic (some over a limit) and a work area
-STUDY200 = f"""
-[study]
-name = "sizing200"
-robot = "scara_tutorial"
-chunk = 20
-
-[[variable]]
-name = "m_4"
-values = [0.3, 0.6]
-
-[[variable]]
-name = "B_3"
-low = 0.0
-high = 0.001
-
-[[variable]]
-name = "Jm_4"
-low = 1e-4
-high = 4e-4
-
-[sample]
-method = "lhs"
-size = 5
-seed = 3
-
-[[motor]]
-name = "A"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-price = 200.0
-
-[[motor]]
-name = "B"
-Jm = 1.13e-4
-rated_torque = 2.39
-peak_torque = 7.16
-max_speed = 524.0
-price = 290.0
-
-[[joint]]
-name = "q1"
-motors = ["A", "B"]
-gears = [50.0, 100.0]
-
-[[joint]]
-name = "q2"
-gears = [30.0, 50.0, 80.0, 100.0, 120.0]
-
-[[task]]
-name = "move"
-type = "trajectory"
-joints = [{Q0}, {Q1}]
-duration = 0.5
-samples = 21
-
-[[task]]
-name = "area"
-type = "workspace"
-shape = "annulus"
-r = [0.1, 0.4]
-phi = [-1.0, 1.0]
-z = 0.45
-spacing = 0.05
-
-[pareto]
-x = "move.rms_util_q1"
-y = "motors_price"
-"""
+#: 2 x 5 x 2 x 2 x 5 = 200 designs, sized along a 0.5 s quintic (some over a limit) and a work area (the
+#: shipped file; the tests' variants change a few of its lines)
+STUDY_FILE = ROOT / "scara_sym" / "studies" / "sizing200.toml"
+STUDY200 = STUDY_FILE.read_text(encoding="utf-8")
 
 
 @pytest.fixture(scope="module")
@@ -327,7 +260,7 @@ def test_the_command_line(study200, tmp_path, capsys):
     from scara_sym.cli import main
 
     out = tmp_path / "out"
-    assert main(["study", study200.source, "-o", str(out), "--chunk", "100"]) == 0
+    assert main(["sweep", study200.source, "-o", str(out), "--chunk", "100"]) == 0
     text = capsys.readouterr().out
     assert "study sizing200: 200 of 200 designs" in text and "Pareto front of move.rms_util_q1 and motors_price" in text
     assert (out / "pareto_move_rms_util_q1_motors_price.png").stat().st_size > 10_000
@@ -361,15 +294,15 @@ def test_plot_pareto(serial, tmp_path):
         plot_pareto(serial, "nope", "motors_price", tmp_path / "q.png")
 
 
-def test_bench_study_serial_figures():
+def test_bench_sweep_serial_figures():
     """The benchmark's serial part on a small study (the Dask part is what test_two_workers... checks)."""
-    from scara_sym.study.bench import bench_study
+    from scara_sym.study.bench import bench_sweep
 
     lines = []
-    figures = bench_study(designs=96, chunk=48, dask=False, out=lines.append)
+    figures = bench_sweep(designs=96, chunk=48, dask=False, out=lines.append)
     assert figures["serial"]["designs_per_second"] > 0 and 0 < figures["design_seconds"] < figures["serial"]["seconds"]
     assert figures["row_bytes"] > 100 and figures["columns"] > 20
-    assert lines[0].startswith("bench-study: 96 designs") and any("serial:" in x for x in lines)
+    assert lines[0].startswith("bench-sweep: 96 designs") and any("serial:" in x for x in lines)
 
 
 def test_the_serial_path_needs_no_dask(tmp_path):

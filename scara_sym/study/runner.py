@@ -38,8 +38,9 @@ from .evaluate import context, evaluate_chunk, output_columns
 from .errors import StudyError
 from .reader import Study, read_study
 
-__all__ = ["run", "StudyResults", "read_results", "columns_of", "CHUNKS", "WRITTEN_BY"]
+__all__ = ["run", "StudyResults", "read_results", "columns_of", "local_cluster", "chunk_task", "CHUNKS", "WRITTEN_BY", "WORKER_ENV"]
 
+#: the mark of a results folder in its study.json (the command's first name: folders written before keep resuming)
 WRITTEN_BY = "scara-sym study"
 CHUNKS = "chunks"
 
@@ -191,6 +192,7 @@ class _Folder:
         from ..version import VERSION
 
         self.folder, self.study, self.space, self.chunk = folder, study, space, chunk
+        self.written: dict = {}  # chunk -> its rows, written in this run
         self.columns = columns_of(study, space)
         meta = {"written_by": WRITTEN_BY, "version": VERSION, "study": study.name, "study_sha256": study.text_sha256,
                 "source": study.source, "designs": len(space), "chunk": chunk, "columns": self.columns}
@@ -237,8 +239,23 @@ class _Folder:
             out.add(k)
         return out
 
-    def write(self, k: int, rows: list) -> None:
-        _write_atomic(_chunk_path(self.folder, k), _csv_text(self.columns, rows))
+    def write(self, k: int, chunk: tuple) -> None:
+        """Chunk k (what chunk_task returns: its CSV text and its rows' values) into its file
+        (atomically), its rows kept in memory too, as the file reads back."""
+        text, values = chunk
+        _write_atomic(_chunk_path(self.folder, k), text)
+        names = [c for c, _ in self.columns]
+        self.written[k] = [dict(zip(names, v)) for v in values]
+
+    def results(self) -> "StudyResults":
+        """Every chunk there: those written in this run from memory, the others read from their files."""
+        rows = []
+        for k, _, _ in self.plan():
+            if k in self.written:
+                rows += self.written[k]
+            elif _chunk_path(self.folder, k).is_file():
+                rows += _read_csv(_chunk_path(self.folder, k), self.columns)
+        return StudyResults(rows, self.columns, self.folder, self.study.name, len(self.space))
 
     def consolidate(self) -> Path:
         """results.csv: every chunk's rows in design order (written under a temporary name, renamed)."""
@@ -287,6 +304,16 @@ class _Progress:
             print(("\r" if self.tty else "") + self.text(), end=end, file=self.stream, flush=True)
 
 
+def chunk_task(study, start: int, end: int, evaluate, columns: list) -> tuple:
+    """One chunk's work, where it runs (a Dask worker, or this process): the rows of designs
+    start..end-1 (evaluate_chunk) as (their CSV text with the header, their values per row in
+    column order, as the text reads back): the formatting is done in parallel by the workers, and
+    what travels back is plain tuples."""
+    rows = evaluate_chunk(study, start, end, evaluate)
+    conv = {"float": float, "int": int, "bool": bool, "str": str}
+    return _csv_text(columns, rows), [tuple(conv[t](r[c]) for c, t in columns) for r in rows]
+
+
 # -- running --------------------------------------------------------------------------------------
 
 def _need_dask() -> None:
@@ -303,12 +330,30 @@ def _client(workers, scheduler, client):
     """(client, owned): the Dask client to use; owned: made here, closed after the run."""
     if client is not None:
         return client, False
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     if scheduler is not None:
         return Client(scheduler), True
-    cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True, dashboard_address=None)
-    return Client(cluster), True
+    return Client(local_cluster(int(workers))), True
+
+
+#: each worker process's native thread pools: one thread (a worker is one core's worth of work; BLAS
+#: or OpenMP threads of their own would oversubscribe the cores the other workers use)
+WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+              "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+
+
+def local_cluster(workers: int):
+    """A dask.distributed LocalCluster of `workers` processes of one thread each, their native
+    thread pools at one thread (WORKER_ENV), no dashboard and no profiler."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    env = {**dask.config.get("distributed.nanny.pre-spawn-environ", {}), **WORKER_ENV}
+    # no statistical profiler in the workers (a thread sampling the task's stack every 10 ms, for a
+    # dashboard this cluster does not serve)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": env, "distributed.worker.profile.enabled": False}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
 
 
 def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = None, client=None,
@@ -354,7 +399,7 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
     failed = []
     if serial:
         for k, a, b in todo:
-            folder.write(k, evaluate_chunk(study, a, b, evaluate))
+            folder.write(k, chunk_task(study, a, b, evaluate, folder.columns))
             bar.add(b - a)
     else:
         failed = _run_dask(study, folder, todo, bar, evaluate, *_client(workers, scheduler, client))
@@ -362,9 +407,11 @@ def run(study, out_dir, *, workers: int | None = None, scheduler: str | None = N
     if failed:
         raise StudyError(f"{len(failed)} chunk(s) failed and were not written (resume to retry them): "
                          + "; ".join(f"chunk {k}: {msg}" for k, msg in failed[:3]))
-    if len(folder.done()) == len(folder.plan()):
+    # the chunks checked before the run and those written in it (not read back again: the end of a
+    # run is serial work while the workers idle)
+    if len(done) + len(todo) == len(folder.plan()):
         folder.consolidate()
-    return read_results(folder.folder)
+    return folder.results()
 
 
 def _run_dask(study, folder: _Folder, todo: list, bar: _Progress, evaluate, client, owned: bool) -> list:
@@ -376,16 +423,16 @@ def _run_dask(study, folder: _Folder, todo: list, bar: _Progress, evaluate, clie
     # one run's keys: a chunk of this study, never a result a previous run left on the cluster
     tag = f"scara-sym-study-{study.text_sha256[:12]}-{uuid.uuid4().hex[:8]}"
     try:
-        futures = {client.submit(evaluate_chunk, study, a, b, evaluate, key=f"{tag}-chunk-{k}"):
+        futures = {client.submit(chunk_task, study, a, b, evaluate, folder.columns, key=f"{tag}-chunk-{k}"):
                    (k, a, b) for k, a, b in todo}
         for fut in as_completed(futures):
             k, a, b = futures.pop(fut)
             try:
-                rows = fut.result()
+                chunk = fut.result()
             except Exception as e:  # noqa: BLE001 - the chunk stays unwritten; the others go on
                 failed.append((k, " ".join(f"{type(e).__name__}: {e}".split())[:300]))
                 continue
-            folder.write(k, rows)
+            folder.write(k, chunk)
             fut.release()
             bar.add(b - a)
     except BaseException:
