@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import scara_sym
-from scara_sym.derive import pipeline
+from scara_sym.derive import output_folder, pipeline
 from scara_sym.derive.robot_file import read_robot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -40,7 +40,7 @@ def _diff(a: Path, b: Path) -> list[str]:
         if not (pa.exists() and pb.exists()):
             bad.append(f"{fn}: only in one folder")
         elif fn == "manifest.json":
-            ma, mb = pipeline.masked_manifest(pa), pipeline.masked_manifest(pb)
+            ma, mb = output_folder.masked_manifest(pa), output_folder.masked_manifest(pb)
             if ma != mb:
                 bad.append(f"manifest.json: {sorted(k for k in ma if ma.get(k) != mb.get(k))} differ")
         elif pa.read_bytes() != pb.read_bytes():

@@ -20,7 +20,7 @@ import pytest
 
 import scara_sym
 from scara_sym import cli
-from scara_sym.derive import pipeline
+from scara_sym.derive import output_folder, pipeline
 from scara_sym.derive.equations import equations_markdown, markdown_text
 from scara_sym.derive.python_writer import header_text, regenerate_command, safe_command, safe_name
 from scara_sym.derive.robot_file import parse_robot, read_robot
@@ -322,7 +322,7 @@ def test_a_reader_never_finds_the_folder_without_its_manifest(tmp_path, tutorial
     probe_a, probe_b = tmp_path / "pa", tmp_path / "pb"
     probe_a.mkdir()
     probe_b.mkdir()
-    if not pipeline.exchange(probe_a, probe_b):
+    if not output_folder.exchange(probe_a, probe_b):
         pytest.skip("this file system cannot exchange two folders in one step")
     steps = []
 
@@ -356,7 +356,7 @@ def test_a_reader_never_finds_the_folder_without_its_manifest(tmp_path, tutorial
 def test_the_two_rename_swap_where_no_exchange_exists(tmp_path, tutorial, heavier, monkeypatch):
     """Without renameat2 (another system, a file system that lacks it) the swap falls back to two
     renames: the new folder is in place and nothing is left beside it."""
-    monkeypatch.setattr(pipeline, "exchange", lambda a, b: False)
+    monkeypatch.setattr(output_folder, "exchange", lambda a, b: False)
     target = tmp_path / "x"
     pipeline.write_generated(tutorial, target, progress=lambda m: None)
     pipeline.write_generated(heavier, target, progress=lambda m: None, force=True)
