@@ -30,6 +30,7 @@ import json
 import os
 import re
 import secrets
+import types
 import warnings
 from pathlib import Path
 
@@ -146,6 +147,16 @@ def cached_functions(module, p) -> dict:
     return funcs
 
 
+def _named(code, filename: str):
+    """`code` with every code object in it (the module's functions too) naming `filename`: the key is
+    the source alone, so an entry written for the same module at another path (another checkout, a
+    copied folder) would otherwise show that path in tracebacks and profiles."""
+    if code.co_filename == filename:
+        return code
+    consts = tuple(_named(c, filename) if isinstance(c, types.CodeType) else c for c in code.co_consts)
+    return code.replace(co_filename=filename, co_consts=consts)
+
+
 def cached_module_code(path: Path, source: bytes):
     """The code object of a generated module's `source` (the bytes of `path`), compiled once and kept
     in the cache like the Functions (key: the source's sha256 and the interpreter's bytecode magic;
@@ -165,7 +176,7 @@ def cached_module_code(path: Path, source: bytes):
             continue
         if cand.name == f"{key}-{hashlib.sha256(data).hexdigest()}.code" and data[:64] == key.encode():
             try:
-                return marshal.loads(data[64:])
+                return _named(marshal.loads(data[64:]), str(path))
             except (ValueError, EOFError, TypeError):
                 pass
         try:

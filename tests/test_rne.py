@@ -258,3 +258,23 @@ def test_serialized_functions_are_verified(tmp_path, monkeypatch):
     robot.without_motors()
     assert sorted(folder.glob("*.json")) == before
     assert list(again) == list(robot.module.SIGNATURES)  # the module's order, as module.functions() gives
+
+
+def test_cached_module_code_names_the_file_it_was_loaded_from(tmp_path, monkeypatch):
+    """The compiled generated module is cached by its source alone; the same source at another path
+    (another checkout) gets the cached code under its own file name, functions included, so its
+    tracebacks and profiles point at the file that was loaded."""
+    from scara_sym import function_cache
+
+    monkeypatch.setenv("SCARA_SYM_CACHE", str(tmp_path / "cache"))
+    source = b"def f():\n    return 1\n"
+    first, second = tmp_path / "a" / "m.py", tmp_path / "b" / "m.py"
+    a = function_cache.cached_module_code(first, source)   # compiled and cached
+    b = function_cache.cached_module_code(second, source)  # from the cache
+    assert len(list(function_cache.functions_folder().glob("*.code"))) == 1
+    inner = [c for c in b.co_consts if hasattr(c, "co_filename")]
+    assert a.co_filename == str(first) and b.co_filename == str(second) and inner
+    assert all(c.co_filename == str(second) for c in inner)
+    namespace: dict = {}
+    exec(b, namespace)
+    assert namespace["f"]() == 1
