@@ -224,19 +224,48 @@ def test_the_generated_c_takes_the_geometry_in_p(robots, tmp_path):
         _close(np.array(f(*args, variant.params)), np.array(variant.functions[name](*args)), f"C {name}_p")
 
 
-def test_a_study_refuses_what_would_not_follow_the_lengths(tmp_path):
-    from scara_sym.study import StudyFileError, parse_study
+def test_a_studys_work_area_and_cartesian_path_follow_the_lengths(tmp_path):
+    """Varying a_1 (0.22, 0.28 m; a_2 = 0.2 m, q1 and q2 unlimited): the annulus's coverage is the share
+    of its grid within the reach a_1 + a_2, counted here, and the Cartesian line to r = 0.46 m is
+    followed by the longer arm (its torques those of the line on with_params(a_1=0.28)) and refused,
+    as the design's reason, by the shorter one."""
+    from scara_sym.cartesian import cartesian_line
+    from scara_sym.study import parse_study, run
 
     text = ARMS + """
 [[task]]
 name = "area"
 type = "workspace"
 shape = "annulus"
-r = [0.1, 0.4]
+r = [0.1, 0.46]
 phi = [-1.0, 1.0]
 z = 0.45
 spacing = 0.05
+required = 0.5
+
+[[task]]
+name = "line"
+type = "trajectory"
+cartesian = [[0.30, 0.0, 0.45, 0.0], [0.46, 0.0, 0.45, 0.0]]
+duration = 1.0
+samples = 21
 """
-    with pytest.raises(StudyFileError, match=r"task\[0\] \(area\).*coverage is computed once on the robot file's "
-                                             r"geometry, and the study varies a_1"):
-        parse_study(text, source=str(tmp_path / "arms.toml"))
+    study = parse_study(text, source=str(tmp_path / "arms.toml"))
+    res = run(study, tmp_path / "out", progress=False)
+    assert res.complete and len(res) == 2
+    rows = {row["a_1"]: row for row in res.rows}
+    # the grid of docs/study.md: radii every `spacing` from 0.1 to 0.46, points every `spacing` of arc
+    radii = np.linspace(0.1, 0.46, 8)
+    counts = np.array([math.ceil(r * 2.0 / 0.05) + 1 for r in radii])
+    for a1 in (0.22, 0.28):
+        expected = counts[radii <= a1 + 0.2 + 1e-12].sum() / counts.sum()
+        assert rows[a1]["area.coverage"] == pytest.approx(expected, abs=1e-12), a1
+    assert rows[0.22]["area.coverage"] < 1.0 == rows[0.28]["area.coverage"]
+    short, long_ = rows[0.22], rows[0.28]
+    assert not short["line.feasible"] and "cannot be followed at this geometry" in short["reason"]
+    arm = scara_sym.load(backend="interpreted").with_params(a_1=0.28)
+    t = np.linspace(0.0, 1.0, 21)
+    path = cartesian_line(arm, [0.30, 0.0, 0.45, 0.0], [0.46, 0.0, 0.45, 0.0], t, check_speed=False)
+    tau = arm.inverse_dynamics(path.q, path.qd, path.qdd)
+    G, peak = abs(arm.spec.joints[1].motor.G), arm.spec.joints[1].motor.peak_torque
+    assert long_["line.torque_util_q2"] == pytest.approx(np.abs(tau[:, 1]).max() / G / peak, rel=1e-9)

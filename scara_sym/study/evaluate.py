@@ -5,8 +5,8 @@ What a worker keeps between chunks (`context(study)`, one per study per process)
 (loaded once, CasADi's interpreter: a design's folded Functions are new numbers, and compiling C
 for each would cost more than the design), its parametric inverse dynamics mapped over each
 trajectory's samples (built once; a design is one call with its p), each trajectory's joint
-samples and each work area's reachability (geometry and joint limits are the base robot's, the
-same for every design).
+samples and each work area's reachability (at the base robot's geometry; when the study varies
+lengths or joint limits, once per distinct geometry instead: Context.coverage_of, trajectory_of).
 
 Per design:
   p         the base robot's parameter vector with the design's variables, its motors' Jm (and B, Tc
@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import geometry_params
 from ..errors import ScaraSymError
 
 __all__ = ["Context", "DesignRobot", "context", "evaluate_design", "evaluate_chunk", "output_columns", "design_spec", "UTIL_TOL"]
@@ -42,6 +43,8 @@ __all__ = ["Context", "DesignRobot", "context", "evaluate_design", "evaluate_chu
 UTIL_TOL = 1e-6
 #: the longest reason kept in a row [characters]
 REASON_MAX = 400
+#: geometries whose robot, coverages and Cartesian motions a process keeps (then it starts afresh)
+GEOMETRY_MEMO = 64
 
 
 @dataclass(frozen=True)
@@ -77,18 +80,62 @@ class Context:
         #: pick_and_place_cycle per design, the way before; the bench compares the two)
         self.reuse_cycles = True
         self.cycles: dict = {}
+        #: the entries of p that are geometry (lengths, joint limits), and whether the study varies one:
+        #: then a work area's coverage and a Cartesian path's joint motion are worked out per geometry
+        #: (memoised: designs that differ only in motors, gears or payload share them)
+        geometry = set(geometry_params.names(self.robot.spec.convention, self.robot.spec.joints))
+        self.geometry = [k for k, name in enumerate(self.robot.param_names) if name in geometry]
+        self.moves_geometry = any(v.kind == "param" and self.index[v.name] in self.geometry for v in study.variables)
+        self._at_geometry: dict = {}
         self.trajectories = {}
         self.coverage = {}
         for task in study.tasks:
+            if self.moves_geometry and (task.type == "workspace" or task.get("cartesian") is not None):
+                continue  # per design geometry: coverage_of / trajectory_of
             if task.type == "trajectory":
                 self.trajectories[task.name] = self._trajectory(task)
             elif task.type == "workspace":
                 self.coverage[task.name] = self._coverage(task)
 
+    def _geometry_robot(self, p: np.ndarray):
+        """(key, the base robot at the geometry entries of p): everything else of p left at the base
+        robot's, since neither the work area nor a Cartesian path's joint motion depends on it."""
+        key = tuple(float(p[k]) for k in self.geometry)
+        if key not in self._at_geometry:
+            q = np.array(self.robot.params, dtype=float)
+            q[self.geometry] = p[self.geometry]
+            robot = self.robot.with_params(params=q, label="the design's geometry")
+            if len(self._at_geometry) >= GEOMETRY_MEMO:
+                self._at_geometry.clear()
+            self._at_geometry[key] = {"robot": robot}
+        return key, self._at_geometry[key]
+
+    def coverage_of(self, task, p: np.ndarray) -> float:
+        """The work area's coverage by the design of parameter vector p."""
+        if not self.moves_geometry:
+            return self.coverage[task.name]
+        _, memo = self._geometry_robot(p)
+        if ("coverage", task.name) not in memo:
+            memo[("coverage", task.name)] = self._coverage(task, memo["robot"], design=True)
+        return memo[("coverage", task.name)]
+
+    def trajectory_of(self, task, p: np.ndarray):
+        """The task's (t, q, qd, qdd, parametric ID map) for the design of parameter vector p."""
+        if task.name in self.trajectories:
+            return self.trajectories[task.name]
+        _, memo = self._geometry_robot(p)
+        if ("trajectory", task.name) not in memo:
+            memo[("trajectory", task.name)] = self._trajectory(task, memo["robot"], design=True)
+        return memo[("trajectory", task.name)]
+
     # -- tasks' fixed parts ------------------------------------------------------------------------
-    def _trajectory(self, task):
+    def _trajectory(self, task, robot=None, design: bool = False):
+        """The task's motion on `robot` (the base robot by default); a path it cannot follow is a
+        StudyFileError (the base robot's) or, design=True, the design's ScaraSymError."""
         from ..cartesian import cartesian_line
         from ..trajectory import quintic
+
+        robot = self.robot if robot is None else robot
 
         S = task.get("samples")
         parts = []
@@ -102,8 +149,11 @@ class Context:
                 q, qd, qdd = quintic(pts[k], pts[k + 1], t)
             else:
                 try:
-                    path = cartesian_line(self.robot, pts[k], pts[k + 1], t, q_start=q_prev, check_speed=False)
+                    path = cartesian_line(robot, pts[k], pts[k + 1], t, q_start=q_prev, check_speed=False)
                 except ScaraSymError as e:
+                    if design:
+                        raise ScaraSymError(f"cartesian[{k}] -> [{k + 1}]: the line cannot be followed at this "
+                                            f"geometry: {_one_line(e)}") from None
                     raise _study_error(self.study, f"task ({task.name}).cartesian[{k}] -> [{k + 1}]",
                                        f"the line cannot be followed: {_one_line(e)}") from None
                 q, qd, qdd = path.q, path.qd, path.qdd
@@ -115,7 +165,8 @@ class Context:
         f = self.robot.parametric_functions["inverse_dynamics"].map(t.shape[0])
         return t, q, qd, qdd, f
 
-    def _coverage(self, task) -> float:
+    def _coverage(self, task, robot=None, design: bool = False) -> float:
+        robot = self.robot if robot is None else robot
         lo, hi = task.get("z")
         h = task.get("spacing")
 
@@ -137,8 +188,10 @@ class Context:
             xy = np.array(xy)
         P = np.column_stack([np.repeat(xy, len(zs), axis=0), np.tile(zs, len(xy))])
         try:
-            return float(np.mean(self.robot.reachable(P)))
+            return float(np.mean(robot.reachable(P)))
         except ScaraSymError as e:
+            if design:
+                raise
             raise _study_error(self.study, f"task ({task.name})", f"reachability: {_one_line(e)}") from None
 
     def cycle_problem(self, task):
@@ -368,7 +421,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
         col = task.name
         try:
             if task.type == "workspace":
-                cov = ctx.coverage[task.name]
+                cov = ctx.coverage_of(task, p)
                 out[f"{col}.coverage"] = cov
                 ok = cov >= task.get("required") - 1e-12
                 reason = "" if ok else (f"reaches {100 * cov:.1f} % of the work area, {100 * task.get('required'):g} % "
@@ -376,7 +429,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
             else:
                 hold = None
                 if task.type == "trajectory":
-                    t, q, qd, qdd, f = ctx.trajectories[task.name]
+                    t, q, qd, qdd, f = ctx.trajectory_of(task, p)
                     tau = np.asarray(f(q.T, qd.T, qdd.T, p)).T
                 else:
                     cp = ctx.cycle_problem(task) if ctx.reuse_cycles else None

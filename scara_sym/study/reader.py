@@ -596,13 +596,6 @@ def parse_study(text: str | bytes, source: str = "<string>", base: str | Path | 
         raise rd.fail("task", "a study needs at least one [[task]] (type = 'cycle', 'trajectory' or 'workspace')")
     seen: set = set()
     tasks = tuple(_task(rd, t, i, spec, seen) for i, t in enumerate(tasks_in))
-    geometry = [v.name for v in variables if v.name in geometry_params.names(spec.convention, spec.joints)]
-    for i, t in enumerate(tasks):  # these two are evaluated once, on the robot file's geometry (evaluate.Context)
-        if geometry and (t.type == "workspace" or t.get("cartesian") is not None):
-            what = "work area's coverage" if t.type == "workspace" else "Cartesian path's joint motion"
-            raise rd.fail(f"task[{i}] ({t.name})", f"the {what} is computed once on the robot file's geometry, "
-                                                   f"and the study varies {', '.join(geometry)}: vary the geometry "
-                                                   f"with joint trajectories and cycles, or drop this task")
     pl = doc.get("payload", {})
     if not isinstance(pl, dict):
         raise rd.fail("payload", "expected a [payload] table (com = [...], inertia = [...])")
