@@ -115,3 +115,48 @@ max_iter = 300
     evaluate_chunk(st, 0, 2)
     again = strip(evaluate_chunk(st, 2, 4))
     assert first == again and all(float(r["cycle.cycle_time"]) > 0 for r in first)
+
+
+def test_a_study_over_lengths_builds_one_cycle_problem_per_geometry():
+    """Varying a_1 (two lengths) and q1's gear (two ratios): two CycleProblems, one per length, each
+    serving its two designs; every cycle time equals a fresh pick_and_place_cycle on the robot with
+    the design's numbers, to the solver's tolerance."""
+    from scara_sym.study import evaluate_chunk, parse_study
+    from scara_sym.study.evaluate import context
+
+    text = """
+[study]
+name = "lengths"
+robot = "scara_tutorial"
+chunk = 4
+[[variable]]
+name = "a_1"
+values = [0.23, 0.27]
+[[motor]]
+name = "S"
+Jm = 3.7e-5
+rated_torque = 1.27
+peak_torque = 3.82
+max_speed = 628.0
+[[joint]]
+name = "q1"
+motors = ["S"]
+gears = [60.0, 100.0]
+[[task]]
+name = "cycle"
+type = "cycle"
+N = [3, 8, 3]
+max_iter = 300
+"""
+    st = parse_study(text, source="<lengths>")
+    rows = evaluate_chunk(st, 0, 4)
+    ctx = context(st)
+    assert sum(isinstance(k, tuple) and v is not None for k, v in ctx.cycles.items()) == 2
+    base = scara_sym.load(backend="interpreted")
+    for r in rows:
+        robot = base.with_params(a_1=r["a_1"], G_1=r["G_1"], Jm_1=3.7e-5)
+        lim = _limits(robot)
+        lim["torque"][0] = 3.82 * r["G_1"]  # the catalogue motor's peak torque and speed, at the joint
+        lim["speed"][0] = 628.0 / r["G_1"]
+        fresh = pick_and_place_cycle(robot, N=N, limits=lim, verbose=False, max_iter=300)
+        assert fresh.success and r["cycle.cycle_time"] == pytest.approx(fresh.cycle_time, rel=1e-6), r

@@ -45,6 +45,8 @@ UTIL_TOL = 1e-6
 REASON_MAX = 400
 #: geometries whose robot, coverages and Cartesian motions a process keeps (then it starts afresh)
 GEOMETRY_MEMO = 64
+#: geometries whose cycle problems (two IPOPT solvers each) a process keeps
+CYCLE_MEMO = 8
 
 
 @dataclass(frozen=True)
@@ -194,26 +196,39 @@ class Context:
                 raise
             raise _study_error(self.study, f"task ({task.name})", f"reachability: {_one_line(e)}") from None
 
-    def cycle_problem(self, task):
+    def cycle_problem(self, task, p: np.ndarray | None = None):
         """The task's CycleProblem (built once: the base robot's geometry, the scales of design 0's
         limits), or None when it cannot serve (Coulomb friction, a build that fails: each design
-        is then solved fresh)."""
-        if task.name not in self.cycles:
+        is then solved fresh). When the study varies lengths or limits, one per geometry (that of
+        p; the scales of design 0's limits at that geometry, so a row never depends on which design
+        of its geometry a process met first), kept for CYCLE_MEMO geometries at a time."""
+        geometry = self.moves_geometry and p is not None
+        key = (task.name, *(float(p[k]) for k in self.geometry)) if geometry else task.name
+        if key not in self.cycles:
             from ..optimize.cycle_problem import CycleProblem
 
+            varying = [k for k in self.varying() if not (geometry and k in self.geometry)]
             try:
-                if any(self.robot.param_names[k].startswith("Tc_") for k in self.varying()):
+                if any(self.robot.param_names[k].startswith("Tc_") for k in varying):
                     raise _NoReuse  # the catalogue gives Coulomb friction: its smoothing depends on the design
                 inputs = self.space[0]
-                spec, _ = self.spec(self.params(inputs), inputs, 0)
+                p0 = self.params(inputs)
+                robot = self.robot
+                if geometry:
+                    p0[self.geometry] = p[self.geometry]
+                    robot = self._geometry_robot(p)[1]["robot"]
+                    if sum(isinstance(k, tuple) for k in self.cycles) >= CYCLE_MEMO:
+                        for old in [k for k in self.cycles if isinstance(k, tuple)]:
+                            del self.cycles[old]
+                spec, _ = self.spec(p0, inputs, 0)
                 kw = {"direction": task.get("direction")} if task.get("direction") is not None else {}
-                self.cycles[task.name] = CycleProblem(
-                    self.robot, place=task.get("place"), yaw=task.get("yaw"), up=task.get("up"),
+                self.cycles[key] = CycleProblem(
+                    robot, place=task.get("place"), yaw=task.get("yaw"), up=task.get("up"),
                     across=task.get("across"), N=task.get("N"), limits=_limits(spec), max_iter=task.get("max_iter"),
-                    varying=self.varying(), **kw)
+                    varying=varying, **kw)
             except (ScaraSymError, _NoReuse):
-                self.cycles[task.name] = None
-        return self.cycles[task.name]
+                self.cycles[key] = None
+        return self.cycles[key]
 
     def varying(self) -> list:
         """The entries of the parameter vector a design may change (params() writes them): the
@@ -432,7 +447,7 @@ def evaluate_design(ctx: Context, index: int, inputs: dict) -> dict:
                     t, q, qd, qdd, f = ctx.trajectory_of(task, p)
                     tau = np.asarray(f(q.T, qd.T, qdd.T, p)).T
                 else:
-                    cp = ctx.cycle_problem(task) if ctx.reuse_cycles else None
+                    cp = ctx.cycle_problem(task, p) if ctx.reuse_cycles else None
                     if cp is not None:
                         cyc = cp.solve(p, limits=_limits(spec))
                         idp = ctx.robot.parametric_functions["inverse_dynamics"]
@@ -501,7 +516,7 @@ def evaluate_chunk(study, start: int, end: int, evaluate=None) -> list:
 
     ctx = context(study)
     ctx.new_chunk()
-    if ctx.reuse_cycles:  # built on the process's first chunk, outside the designs' own time
+    if ctx.reuse_cycles and not ctx.moves_geometry:  # built on the first chunk, outside the designs' own time
         for task in study.tasks:
             if task.type == "cycle":
                 ctx.cycle_problem(task)
