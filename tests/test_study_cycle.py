@@ -14,6 +14,20 @@ from scara_sym.optimize.cycle_problem import CycleProblem
 
 N = (3, 8, 3)
 VARY = ("m_2", "G_1", "G_2", "Jm_1", "m_4")
+#: the study files' parts the tests share: one catalogue motor, the cycle task
+MOTOR = """[[motor]]
+name = "S"
+Jm = 3.7e-5
+rated_torque = 1.27
+peak_torque = 3.82
+max_speed = 628.0
+"""
+CYCLE = """[[task]]
+name = "cycle"
+type = "cycle"
+N = [3, 8, 3]
+max_iter = 300
+"""
 
 
 def _limits(robot):
@@ -90,22 +104,11 @@ def test_a_chunks_cycle_rows_do_not_depend_on_what_ran_before():
 name = "warm"
 robot = "scara_tutorial"
 chunk = 2
-[[motor]]
-name = "S"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-[[joint]]
+""" + MOTOR + """[[joint]]
 name = "q1"
 motors = ["S"]
 gears = [50.0, 60.0, 80.0, 100.0]
-[[task]]
-name = "cycle"
-type = "cycle"
-N = [3, 8, 3]
-max_iter = 300
-"""
+""" + CYCLE
     st = parse_study(text, source="<warm>")
 
     def strip(rows):  # the values as text: nan equal to nan
@@ -132,22 +135,11 @@ chunk = 4
 [[variable]]
 name = "a_1"
 values = [0.23, 0.27]
-[[motor]]
-name = "S"
-Jm = 3.7e-5
-rated_torque = 1.27
-peak_torque = 3.82
-max_speed = 628.0
-[[joint]]
+""" + MOTOR + """[[joint]]
 name = "q1"
 motors = ["S"]
 gears = [60.0, 100.0]
-[[task]]
-name = "cycle"
-type = "cycle"
-N = [3, 8, 3]
-max_iter = 300
-"""
+""" + CYCLE
     st = parse_study(text, source="<lengths>")
     rows = evaluate_chunk(st, 0, 4)
     ctx = context(st)
