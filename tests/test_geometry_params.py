@@ -18,7 +18,7 @@ import pytest
 import scara_sym
 from scara_sym import InputError, RobotFileError, ScaraSymError
 from scara_sym.derive import quantities
-from scara_sym.spec_text import robot_toml
+from scara_sym.spec_text import robot_toml, toml_string
 from scara_sym.workspace import bounds
 
 #: per robot: the lengths changed and a stroke (the prismatic joint's limits) changed with them; the
@@ -149,35 +149,31 @@ def test_refusals_name_the_parameter(robots):
         base.with_params(qmax_3=5000.0)
 
 
-#: a study of the SCARA's upper-arm length (the tests add variables and tasks)
-ARMS = """
-[study]
-name = "arms"
-robot = "scara_tutorial"
-chunk = 2
+def _toml(v) -> str:
+    if isinstance(v, str):
+        return toml_string(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(map(_toml, v)) + "]"
+    return repr(v)
 
-[[variable]]
-name = "a_1"
-values = [0.22, 0.28]
-"""
+
+def table(header: str, **fields) -> str:
+    """One table of a study file: its header ("[study]", "[[task]]", ...) and its fields."""
+    return "\n" + header + "\n" + "".join(f"{k} = {_toml(v)}\n" for k, v in fields.items())
+
+
+#: a study of the SCARA's upper-arm length (the tests add variables and tasks)
+ARMS = (table("[study]", name="arms", robot="scara_tutorial", chunk=2)
+        + table("[[variable]]", name="a_1", values=[0.22, 0.28]))
 
 
 def test_a_study_varies_the_lengths(tmp_path):
     from scara_sym.study import parse_study, run
     from scara_sym.study.evaluate import design_spec
 
-    text = ARMS + """
-[[variable]]
-name = "a_2"
-values = [0.18, 0.24]
-
-[[task]]
-name = "move"
-type = "trajectory"
-joints = [[0.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.1, 0.5]]
-duration = 1.0
-samples = 11
-"""
+    text = (ARMS + table("[[variable]]", name="a_2", values=[0.18, 0.24])
+            + table("[[task]]", name="move", type="trajectory", joints=[[0.0, 0.0, 0.0, 0.0], [1.0, -0.5, 0.1, 0.5]],
+                    duration=1.0, samples=11))
     study = parse_study(text, source=str(tmp_path / "arms.toml"))
     res = run(study, tmp_path / "out", progress=False)
     assert res.complete and len(res) == 4
@@ -232,24 +228,10 @@ def test_a_studys_work_area_and_cartesian_path_follow_the_lengths(tmp_path):
     from scara_sym.cartesian import cartesian_line
     from scara_sym.study import parse_study, run
 
-    text = ARMS + """
-[[task]]
-name = "area"
-type = "workspace"
-shape = "annulus"
-r = [0.1, 0.46]
-phi = [-1.0, 1.0]
-z = 0.45
-spacing = 0.05
-required = 0.5
-
-[[task]]
-name = "line"
-type = "trajectory"
-cartesian = [[0.30, 0.0, 0.45, 0.0], [0.46, 0.0, 0.45, 0.0]]
-duration = 1.0
-samples = 21
-"""
+    text = (ARMS + table("[[task]]", name="area", type="workspace", shape="annulus", r=[0.1, 0.46], phi=[-1.0, 1.0],
+                         z=0.45, spacing=0.05, required=0.5)
+            + table("[[task]]", name="line", type="trajectory", duration=1.0, samples=21,
+                    cartesian=[[0.30, 0.0, 0.45, 0.0], [0.46, 0.0, 0.45, 0.0]]))
     study = parse_study(text, source=str(tmp_path / "arms.toml"))
     res = run(study, tmp_path / "out", progress=False)
     assert res.complete and len(res) == 2
