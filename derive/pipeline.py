@@ -229,10 +229,9 @@ def _derive(spec: RobotSpec, robot_text: bytes | None, progress, check: bool) ->
     counts = choice["counts"]
     if dyn.tau is not None:
         b = Builder("inverse_dynamics", "candidate", ["q", "qd", "qdd"], [("tau", dyn.tau)])
-        counts["lagrangian"] = formulation.builder_count(_builder_text(sym, dyn, b), "inverse_dynamics",
+        counts["lagrangian"] = formulation.builder_count(_source(sym, b, dyn.groups.order), "inverse_dynamics",
                                                          ["q", "qd", "qdd"], spec, sym, dyn.groups.order)
-    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
-    chosen = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+    chosen = _fewest(counts)
     d = Derivation(spec=spec, robot_text=robot_text, sym=sym, kin=kin, dyn=dyn, ik=None, seconds=0.0,
                    programs=programs, formulation={"inverse_dynamics": chosen, "forward_dynamics_torque": chosen,
                                                    "instructions": dict(sorted(counts.items()))})
@@ -246,9 +245,7 @@ def _derive(spec: RobotSpec, robot_text: bytes | None, progress, check: bool) ->
     st.mark("formulation", "Coriolis matrix: Newton-Euler program counted ("
             + ", ".join(f"{k} {v}" for k, v in coriolis_counts.items()) + ")")
     if regressor_job is None:
-        d.reg = derive_regressor(kin, progress=lambda msg: st.mark("regressor", msg))
-        d.base = derive_base_parameters(d.reg, spec.gravity, sym.consts,
-                                        progress=lambda msg: st.mark("base_parameters", msg))
+        d.reg, d.base = _regressor_and_base(spec, kin, st.mark)
     else:
         _finish_regressor(d, st, *regressor_job)
     d.ik = derive_scara_ik(kin)
@@ -292,16 +289,35 @@ def _choose_mass_matrix(d: Derivation) -> None:
 
     bound = sum(max(0, sum(1 for t in sp.Add.make_args(dyn.M[r, c]) if coefficient(t) != 0.0) - 1)
                 for r in range(n) for c in range(r, n))
+    text = None
     if bound >= formulation.CLOSE * best:
         counts["lagrangian_lower_bound"] = bound
     else:
         text = builder_text(d, "mass_matrix", lagrangian=True)
         counts["lagrangian"] = formulation.builder_count(text, "mass_matrix", ["q"], spec, sym, dyn.groups.order)
+    _choose(d, "mass_matrix", counts, text)
+
+
+def _fewest(counts: dict) -> str:
+    """The formulation of the fewest CasADi instructions among those counted as written (bounds and
+    estimates are no candidates), the Lagrangian closed form on a tie."""
     ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
-    d.formulation["mass_matrix"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
-    d.formulation["mass_matrix_instructions"] = dict(sorted(counts.items()))
-    if d.formulation["mass_matrix"] == "lagrangian":
-        d.sources["mass_matrix"] = text  # the writer's builder: made once
+    return next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
+
+
+def _choose(d: Derivation, name: str, counts: dict, text: str | None) -> None:
+    """Record the formulation of quantity `name` (M, C) and its counts; the Lagrangian builder's
+    `text`, made for counting, is kept for the writer when the closed form wins (made once)."""
+    d.formulation[name] = _fewest(counts)
+    d.formulation[f"{name}_instructions"] = dict(sorted(counts.items()))
+    if d.formulation[name] == "lagrangian":
+        d.sources[name] = text
+
+
+def _release(pool) -> None:
+    """Shut down a pool of derive's workers (what it still runs is cancelled) and drop their job."""
+    pool.shutdown(wait=True, cancel_futures=True)
+    _JOB.clear()
 
 
 def _regressor_and_base(spec: RobotSpec, kin: Kinematics, progress) -> tuple[Regressor, BaseSet]:
@@ -335,8 +351,7 @@ def _finish_regressor(d: Derivation, st: "_Stages", pool, future) -> None:
     try:
         Y, names, d.base, marks = future.result()
     finally:
-        pool.shutdown(wait=True, cancel_futures=True)
-        _JOB.clear()
+        _release(pool)
     d.reg = Regressor(Y=Y, ring=None, columns=[], names=names)
     st.mark("regressor_wait", "regressor and base parameters from the worker process")
     last = (0.0, 0.0)
@@ -380,6 +395,7 @@ def _choose_coriolis(d: Derivation, counts: dict, bound: int, pool, future) -> N
     (derive_coriolis_program: the same matrix), whichever is fewer CasADi instructions, as for M: the
     closed form counted as written when its lower bound comes within formulation.CLOSE of the program
     (from the worker of `_start_lagrangian_coriolis`, or made here), else the bound is recorded."""
+    text = None
     try:
         if bound >= formulation.CLOSE * min(counts.values()):
             counts["lagrangian_lower_bound"] = bound
@@ -389,27 +405,23 @@ def _choose_coriolis(d: Derivation, counts: dict, bound: int, pool, future) -> N
                                                              d.dyn.groups.order)
     finally:
         if pool is not None:
-            pool.shutdown(wait=True, cancel_futures=True)
-            _JOB.clear()
-    ranked = sorted(counts.items(), key=lambda kv: (kv[1], kv[0] != "lagrangian"))
-    d.formulation["coriolis"] = next(k for k, _ in ranked if k == "lagrangian" or k.startswith("newton_euler"))
-    d.formulation["coriolis_instructions"] = dict(sorted(counts.items()))
-    if d.formulation["coriolis"] == "lagrangian":
-        d.sources["coriolis"] = text
+            _release(pool)
+    _choose(d, "coriolis", counts, text)
 
 
 def program_source(sym, program: Program, name: str = "inverse_dynamics") -> str:
     """The builder source of a Newton-Euler program (the inverse dynamics or M, as the module writes it)."""
     inputs = [a.name for a in quantities.quantity(name).inputs]
     b = Builder(name, "candidate", inputs, [("out", program.outputs)], collect=False, program=program.assignments)
-    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          sym.index(), {})
+    return _source(sym, b)
 
 
-def _builder_text(sym, dyn, b: Builder) -> str:
-    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd},
-                          sym.index(),
-                          {s: i for i, (s, _) in enumerate(dyn.groups.order)})
+def _source(sym, b: Builder, groups=(), pose=()) -> str:
+    """Builder b's source as the module writes it: its inputs and parameters unpacked, the parameter
+    groups `groups` ((symbol, expression) in order) read from k."""
+    unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": list(pose)}
+    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack, sym.index(),
+                          {s: i for i, (s, _) in enumerate(groups)})
 
 
 def check_functions(spec: RobotSpec, funcs: dict, samples: int = 200, seed: int = 0) -> None:
@@ -501,10 +513,7 @@ def builder_text(d: Derivation, name: str, lagrangian: bool = False) -> str:
         b = Builder(name, row.summary(), [a.name for a in row.inputs], [(row.output_names(d.spec.n)[0], forms[name])])
     else:
         b = next(b for b in d.builders if b.name == name)
-    unpack = {"q": sym.q, "qd": sym.qd, "qdd": sym.qdd, "pose": d.ik.pose if d.ik else []}
-    return builder_source(b, CasadiPrinter({s: s.name for s in sym.params}), unpack,
-                          sym.index(),
-                          {s: i for i, (s, _) in enumerate(d.dyn.groups.order)})
+    return _source(sym, b, d.dyn.groups.order, d.ik.pose if d.ik else ())
 
 
 # -- writer work in worker processes ------------------------------------------------------------
