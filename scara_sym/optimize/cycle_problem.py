@@ -25,7 +25,7 @@ import time
 import casadi as ca
 import numpy as np
 
-from .. import plant
+from .. import geometry_params, plant
 from ..errors import InputError
 from .checks import check_rest
 from .cycle import TUTORIAL_PLACE, PickAndPlaceCycle, cycle_phases, cycle_points, moving_joints
@@ -60,14 +60,13 @@ def _reduced(robot, varying):
 def _geometry(robot, varying) -> list:
     """The names of the entries `varying` that move the tool (the parametric fk depends on them)
     or set a joint's stroke (qmin_i, qmax_i): what a problem built once cannot follow."""
-    import re
-
     fk = robot.parametric_functions["fk"]
     q, p = ca.SX.sym("q", robot.n), ca.SX.sym("p", len(robot.params))
     T = fk(q, p)
     names = list(robot.param_names)
-    return [names[i] for i in varying
-            if re.fullmatch(r"q(min|max)_\d+", names[i]) or ca.depends_on(T, p[int(i)])]
+    limits = {name for name in geometry_params.names(robot.spec.convention, robot.spec.joints)
+              if geometry_params.kind(name) in geometry_params.LIMIT_KINDS}
+    return [names[i] for i in varying if names[i] in limits or ca.depends_on(T, p[int(i)])]
 
 
 def _folded(f, p, name: str) -> ca.Function:
